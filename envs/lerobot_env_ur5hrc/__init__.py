@@ -1,0 +1,1 @@
+"""MuJoCo UR5 human-robot collaboration simulator (LeRobot env plugin)."""

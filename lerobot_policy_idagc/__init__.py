@@ -1,0 +1,1 @@
+"""IDAGC policy plugin for LeRobot."""
