@@ -1,0 +1,96 @@
+"""Shared training loop of the learned baselines.
+
+They all work in a frame anchored at the window's last position (translation
+invariance), with per-channel standardisation fitted on the training set, and
+minimise the masked MSE of the future [x - x_now, xdot].
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+from torch import nn
+from tqdm.auto import tqdm
+
+
+def to_relative(X: np.ndarray, Y: np.ndarray | None = None):
+    """Subtract the window's last position from every position channel."""
+    p0 = X[:, -1:, :3]
+    Xr = X.copy()
+    Xr[..., :3] -= p0
+    if Y is None:
+        return Xr, p0
+    Yr = Y.copy()
+    Yr[..., :3] -= p0
+    return Xr, Yr, p0
+
+
+class Standardizer:
+    def __init__(self, data: np.ndarray):
+        flat = data.reshape(-1, data.shape[-1])
+        self.mean = flat.mean(0).astype(np.float32)
+        self.std = np.maximum(flat.std(0), 1e-6).astype(np.float32)
+
+    def __call__(self, x):
+        return (x - self.mean) / self.std
+
+    def inverse(self, x):
+        return x * self.std + self.mean
+
+
+class TorchBaseline:
+    """Subclasses build `self.net` in `_build(n_in_channels)` and map normalised X to normalised relative Y."""
+
+    def __init__(self, horizon: int = 100, hidden: int = 128, lr: float = 1e-3, epochs: int = 30,
+                 batch_size: int = 256, seed: int = 0):
+        self.horizon, self.hidden, self.lr = horizon, hidden, lr
+        self.epochs, self.batch_size, self.seed = epochs, batch_size, seed
+        self.net: nn.Module | None = None
+
+    # -- subclass hooks -------------------------------------------------
+    def _build(self, n_channels: int, t_obs: int) -> nn.Module:
+        raise NotImplementedError
+
+    def _forward(self, xn: torch.Tensor) -> torch.Tensor:
+        """(B, T_obs, C) normalised -> (B, horizon, 6) normalised relative future."""
+        return self.net(xn)
+
+    # -- common ---------------------------------------------------------
+    def fit(self, X, Y, mask=None, progress: bool = False):
+        X, Y = np.asarray(X, np.float32), np.asarray(Y, np.float32)[:, : self.horizon]
+        mask = np.ones(Y.shape[:2], np.float32) if mask is None else np.asarray(mask, np.float32)[:, : self.horizon]
+        Xr, Yr, _ = to_relative(X, Y)
+        self.x_norm, self.y_norm = Standardizer(Xr), Standardizer(Yr)
+        torch.manual_seed(self.seed)
+        self.net = self._build(X.shape[-1], X.shape[1])
+        opt = torch.optim.Adam(self.net.parameters(), lr=self.lr)
+        xs = torch.from_numpy(self.x_norm(Xr))
+        ys = torch.from_numpy(self.y_norm(Yr))
+        ms = torch.from_numpy(mask)
+        gen = torch.Generator().manual_seed(self.seed)
+        self.net.train()
+        for _ in tqdm(range(self.epochs), desc=type(self).__name__, disable=not progress):
+            for idx in torch.randperm(len(xs), generator=gen).split(self.batch_size):
+                loss = self._loss(xs[idx], ys[idx], ms[idx])
+                opt.zero_grad()
+                loss.backward()
+                opt.step()
+        self.net.eval()
+        return self
+
+    def _loss(self, xn, yn, m):
+        err = ((self._forward(xn) - yn) ** 2).mean(-1)
+        return (err * m).sum() / m.sum().clamp(min=1.0)
+
+    def _to_absolute(self, yn: torch.Tensor, p0: np.ndarray) -> np.ndarray:
+        y = self.y_norm.inverse(yn.detach().numpy())
+        y[..., :3] += p0
+        return y
+
+    def predict(self, X) -> np.ndarray:
+        if self.net is None:
+            raise RuntimeError(f"{type(self).__name__}.predict called before fit")
+        X = np.asarray(X, np.float32)
+        Xr, p0 = to_relative(X)
+        with torch.no_grad():
+            return self._to_absolute(self._forward(torch.from_numpy(self.x_norm(Xr))), p0)

@@ -1,0 +1,56 @@
+"""Two-layer MLP one-step predictor rolled out over the horizon (Cremer et al. 2020 style).
+
+The network maps the current [xdot, f] to the next step's [x - x_now, xdot];
+it is trained on every consecutive pair inside the history windows (and the
+step from the window into the future), then rolled out autoregressively with
+the force held at its last reading (the future force is unknown).
+"""
+
+import numpy as np
+import torch
+from torch import nn
+
+from ._torch_base import Standardizer, TorchBaseline
+
+
+class MLPRolloutBaseline(TorchBaseline):
+    def _build(self, n_channels, t_obs):
+        h = self.hidden
+        return nn.Sequential(nn.Linear(n_channels - 3, h), nn.ReLU(), nn.Linear(h, h), nn.ReLU(), nn.Linear(h, 6))
+
+    def fit(self, X, Y, mask=None, progress: bool = False):
+        X, Y = np.asarray(X, np.float32), np.asarray(Y, np.float32)
+        # Sequence = window followed by the first future step (its force is not known: reuse the last).
+        first = np.concatenate([Y[:, :1], X[:, -1:, 6:]], axis=-1)
+        seq = np.concatenate([X, first], axis=1)
+        inputs = seq[:, :-1, 3:].reshape(-1, X.shape[-1] - 3)
+        targets = np.concatenate([np.diff(seq[..., :3], axis=1), seq[:, 1:, 3:6]], axis=-1).reshape(-1, 6)
+        self.x_norm, self.y_norm = Standardizer(inputs), Standardizer(targets)
+        torch.manual_seed(self.seed)
+        self.net = self._build(X.shape[-1], X.shape[1])
+        opt = torch.optim.Adam(self.net.parameters(), lr=self.lr)
+        xs, ys = torch.from_numpy(self.x_norm(inputs)), torch.from_numpy(self.y_norm(targets))
+        gen = torch.Generator().manual_seed(self.seed)
+        self.net.train()
+        for _ in range(self.epochs):
+            for idx in torch.randperm(len(xs), generator=gen).split(self.batch_size * 16):
+                loss = ((self.net(xs[idx]) - ys[idx]) ** 2).mean()
+                opt.zero_grad()
+                loss.backward()
+                opt.step()
+        self.net.eval()
+        return self
+
+    def predict(self, X) -> np.ndarray:
+        if self.net is None:
+            raise RuntimeError("MLPRolloutBaseline.predict called before fit")
+        X = np.asarray(X, np.float32)
+        pos, vel, force = X[:, -1, :3].copy(), X[:, -1, 3:6].copy(), X[:, -1, 6:]
+        out = np.empty((len(X), self.horizon, 6), np.float32)
+        with torch.no_grad():
+            for k in range(self.horizon):
+                step = self.net(torch.from_numpy(self.x_norm(np.concatenate([vel, force], -1))))
+                step = self.y_norm.inverse(step.numpy())
+                pos, vel = pos + step[:, :3], step[:, 3:]
+                out[:, k, :3], out[:, k, 3:] = pos, vel
+        return out
