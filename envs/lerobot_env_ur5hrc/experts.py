@@ -1,0 +1,141 @@
+"""Scripted experts that solve every task from privileged simulator state.
+
+    expert = make_expert(env); obs, _ = env.reset(seed=0); expert.reset()
+    action = expert(obs)
+
+They read the simulator (object poses, the slot, the hand) and, in physical
+interaction, the human's latent intent p*(t + lookahead): the expert follows what
+the human wants, which is what an intent-estimating policy has to infer from the
+force and motion histories.
+"""
+
+import numpy as np
+
+from .sim import SHAPE_HALF_HEIGHT
+from .tasks.base import MODE_PHYSICAL
+
+LOOKAHEAD = 0.15  # s ahead on the human's latent trajectory
+MAX_STEP = 0.03  # m per 10 Hz step: about 0.35 m/s through the impedance controller
+APPROACH_HEIGHT = 0.12
+LIFT_HEIGHT = 0.22
+
+
+def _toward(current: np.ndarray, goal: np.ndarray, max_step: float = MAX_STEP) -> np.ndarray:
+    delta = goal - current
+    dist = np.linalg.norm(delta)
+    return goal.copy() if dist <= max_step else current + delta * (max_step / dist)
+
+
+def _yaw(quat: np.ndarray, shape: str) -> float:
+    """Grasp yaw: the object's yaw, folded to (-pi/4, pi/4] for the square shapes."""
+    if shape == "cylinder":
+        return 0.0
+    w, x, y, z = quat
+    yaw = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    return float((yaw + np.pi / 4) % (np.pi / 2) - np.pi / 4)
+
+
+class _Expert:
+    def __init__(self, env):
+        self.env = env.unwrapped
+        self.sim = self.env.sim
+        self.reset()
+
+    @property
+    def task(self):
+        return self.env.task_rules
+
+    def reset(self) -> None:
+        self.phase = "start"
+        self.counter = 0
+        self.yaw = 0.0
+
+    def _action(self, pos: np.ndarray, gripper: float, yaw: float = 0.0) -> np.ndarray:
+        return np.array([*pos, 0.0, 0.0, yaw, gripper], dtype=np.float32)
+
+    def _follow_human(self) -> np.ndarray:
+        """TCP set-point on the human's latent handle trajectory."""
+        p, _ = self.task.human.latent(self.sim.data.time + LOOKAHEAD)
+        return p - (self.sim.handle_pos - self.sim.ee_pos)
+
+    def _grasp(self, obj) -> np.ndarray | None:
+        """Pick `obj` up; returns the action, or None once it is held and lifted."""
+        sim = self.sim
+        tcp, pos = sim.ee_pos, sim.object_pos(obj.name)
+        if self.phase == "start":
+            self.yaw = _yaw(sim.data.xquat[sim.object_bodies[obj.name]], obj.shape)
+            self.phase = "approach"
+        if self.phase == "approach":
+            goal = pos + np.array([0.0, 0.0, APPROACH_HEIGHT])
+            if np.linalg.norm(goal - tcp) < 0.01:
+                self.phase = "descend"
+            return self._action(_toward(tcp, goal), 0.0, self.yaw)
+        if self.phase == "descend":
+            goal = pos + np.array([0.0, 0.0, 0.003])
+            if np.linalg.norm(goal - tcp) < 0.006 and np.linalg.norm(sim.ee_vel) < 0.02:
+                self.phase, self.counter = "close", 0
+            return self._action(_toward(tcp, goal, 0.02), 0.0, self.yaw)
+        if self.phase == "close":
+            self.counter += 1
+            if sim.held_object == obj.name:
+                self.phase = "lift"
+            elif self.counter > 10:  # missed: open and try again
+                self.phase = "start"
+            return self._action(tcp, 1.0, self.yaw)
+        if self.phase == "lift":
+            if tcp[2] > LIFT_HEIGHT - 0.02:
+                self.phase = "carry"
+                return None
+            return self._action(_toward(tcp, np.array([tcp[0], tcp[1], LIFT_HEIGHT])), 1.0, self.yaw)
+        return None
+
+    def _bring_to_hand(self, obj) -> np.ndarray:
+        sim = self.sim
+        goal = self.task.human.hand_pos - (sim.object_pos(obj.name) - sim.ee_pos)
+        return self._action(_toward(sim.ee_pos, goal), 1.0, self.yaw)
+
+
+class PHRIObstacleExpert(_Expert):
+    """Go with the human's latent path while coupled, then finish to the goal."""
+
+    def __call__(self, obs) -> np.ndarray:
+        if self.task.mode == MODE_PHYSICAL:
+            return self._action(self._follow_human(), 0.0)
+        return self._action(_toward(self.sim.ee_pos, self.task.target), 0.0)
+
+
+class RemoteHandoverExpert(_Expert):
+    def __call__(self, obs) -> np.ndarray:
+        obj = self.task.target
+        action = self._grasp(obj)
+        return action if action is not None else self._bring_to_hand(obj)
+
+
+class GuidedPlaceExpert(_Expert):
+    def __call__(self, obs) -> np.ndarray:
+        task, sim, obj = self.task, self.sim, self.task.target
+        if task.phase == "bring":
+            action = self._grasp(obj)
+            return action if action is not None else self._bring_to_hand(obj)
+        if task.phase == "guide":
+            return self._action(self._follow_human(), 1.0, self.yaw)
+        # Placing: lower the object onto the slot, open, back off.
+        slot = task.slots[task.right_slot]
+        if self.phase != "release" and sim.held_object == obj.name:
+            hold_offset = sim.object_pos(obj.name) - sim.ee_pos
+            goal = slot + np.array([0.0, 0.0, SHAPE_HALF_HEIGHT[obj.shape] + 0.004]) - hold_offset
+            if np.linalg.norm(goal - sim.ee_pos) < 0.006:
+                self.phase = "release"
+            return self._action(_toward(sim.ee_pos, goal, 0.02), 1.0, self.yaw)
+        self.phase = "release"
+        return self._action(_toward(sim.ee_pos, slot + np.array([0.0, 0.0, 0.2]), 0.01), 0.0, self.yaw)
+
+
+EXPERTS = {"PHRIObstacle": PHRIObstacleExpert, "RemoteHandover": RemoteHandoverExpert, "GuidedPlace": GuidedPlaceExpert}
+
+
+def make_expert(env) -> _Expert:
+    name = env.unwrapped.task_name
+    if name not in EXPERTS:
+        raise ValueError(f"no expert for task {name!r}; experts exist for: {sorted(EXPERTS)}")
+    return EXPERTS[name](env)

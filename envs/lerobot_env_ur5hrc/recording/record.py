@@ -1,0 +1,285 @@
+"""`ur5hrc-record`: run the scripted expert and human, and write the episodes as a LeRobotDataset v3.
+
+    ur5hrc-record --task GuidedPlace-v0 --episodes 50 --root DIR --repo-id local/ur5hrc_place
+    ur5hrc-record --task GuidedPlace-v0 RemoteHandover-v0 PHRIObstacle-v0 --human-profile mixed ...
+
+Several tasks go into one dataset, attempt i running task i mod n with seed `--seed` + i. Only
+successful episodes are kept unless `--keep-failed`. Whatever stops the recording (Ctrl-C, an exception),
+the dataset is finalized with every finished episode; `--resume` appends to it later.
+"""
+
+import argparse
+import shutil
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from lerobot.datasets.io_utils import load_info
+from lerobot.datasets.lerobot_dataset import LeRobotDataset
+from tqdm import tqdm
+
+from .card import CARD_LICENSE, CARD_TAGS, card_fields, write_dataset_card
+from .features import (
+    DATASET_FPS,
+    FUTURE_KEY,
+    FUTURE_LENGTH,
+    FUTURE_MASK_KEY,
+    MIN_VIDEO_IMAGE_SIZE,
+    ROBOT_TYPE,
+    SENSOR_RATE_HZ,
+    dataset_features,
+)
+from .interrupts import interrupts_deferred
+from .labels import future_labels, sample_stride
+from .manifest import EpisodeRecord, RecordingManifest
+from .rollout import Episode, run_episode
+from .simulators import MIXED_PROFILE, SimulatorPool, gym_id, human_profiles, profile_for_episode, task_name
+
+
+@dataclass
+class RecordConfig:
+    tasks: list[str]
+    episodes: int
+    root: Path
+    repo_id: str
+    human_profile: str = "nominal"
+    seed: int = 0
+    image_size: int = 128
+    video: bool = True
+    resume: bool = False
+    keep_failed: bool = False
+    max_attempts: int | None = None  # default: 3 attempts per wanted episode
+    push_to_hub: bool = False
+
+
+@dataclass
+class RecordSummary:
+    root: Path
+    attempts: int = 0
+    successes: int = 0
+    kept: int = 0
+    dropped: int = 0
+    frames: int = 0
+    seconds: float = 0.0
+    total_episodes: int = 0
+
+
+def write_episode(dataset: LeRobotDataset, episode: Episode, stride: int, t_fut: int) -> None:
+    """Label the buffered episode from its own human windows and save it as one dataset episode."""
+    windows = np.stack([frame["observation.human"] for frame in episode.frames])
+    future, mask = future_labels(windows, t_fut, stride)
+    for frame, frame_future, frame_mask in zip(episode.frames, future, mask, strict=True):
+        dataset.add_frame({**frame, FUTURE_KEY: frame_future, FUTURE_MASK_KEY: frame_mask, "task": episode.instruction})
+    # Encoding the cameras one after the other: a process pool per episode costs more than it saves on few
+    # cores, and it breaks under callers whose main module cannot be re-imported.
+    dataset.save_episode(parallel_encoding=False)
+
+
+def mismatched_features(wanted: dict, stored: dict) -> list[str]:
+    """The wanted features that the stored dataset lacks or holds with another dtype, shape or names."""
+    return [
+        key
+        for key, ft in wanted.items()
+        if key not in stored
+        or (stored[key]["dtype"], tuple(stored[key]["shape"]), stored[key]["names"])
+        != (ft["dtype"], tuple(ft["shape"]), ft["names"])
+    ]
+
+
+def check_config(config: RecordConfig) -> None:
+    """Refuse a bad configuration before anything is created."""
+    if config.episodes <= 0:
+        raise ValueError(f"--episodes must be positive, got {config.episodes}")
+    if not config.tasks:
+        raise ValueError("give at least one --task")
+    for task in config.tasks:
+        gym_id(task)
+    if config.video and config.image_size < MIN_VIDEO_IMAGE_SIZE:
+        raise ValueError(
+            f"--image-size {config.image_size} is too small for AV1 video (the encoder crashes the process below "
+            f"{MIN_VIDEO_IMAGE_SIZE} px): use --image-size >= {MIN_VIDEO_IMAGE_SIZE} or --no-video"
+        )
+    if config.human_profile != MIXED_PROFILE:
+        profile_for_episode(config.human_profile, config.seed)
+    root = Path(config.root)
+    if config.resume and not (root / "meta" / "info.json").is_file():
+        raise FileNotFoundError(f"--resume: {root} holds no dataset to append to")
+    if not config.resume and root.exists():
+        raise FileExistsError(f"{root} already exists: pass --resume to append to it, or choose a new --root")
+    if config.resume:
+        manifest = RecordingManifest.read(root)
+        wanted = dataset_features(manifest.t_obs, config.image_size, config.video)
+        if mismatched_features(wanted, load_info(root).features):
+            raise ValueError(
+                f"--resume: {root} was recorded with image size {manifest.image_size} and "
+                f"{'video' if manifest.video else 'no video'}; pass the same --image-size and --video/--no-video"
+            )
+
+
+def _open_dataset(config: RecordConfig, t_obs: int) -> tuple[LeRobotDataset, RecordingManifest]:
+    if not config.resume:
+        features = dataset_features(t_obs, config.image_size, config.video)
+        dataset = LeRobotDataset.create(
+            config.repo_id, DATASET_FPS, features, root=config.root, robot_type=ROBOT_TYPE, use_videos=config.video
+        )
+        manifest = RecordingManifest(
+            t_obs=t_obs,
+            image_size=config.image_size,
+            video=config.video,
+            tasks=[task_name(task) for task in config.tasks],
+            human_profile=config.human_profile,
+            seed=config.seed,
+        )
+        return dataset, manifest
+    manifest = RecordingManifest.read(config.root)
+    if t_obs != manifest.t_obs:
+        raise ValueError(f"--resume: {config.root} has T_obs {manifest.t_obs}, the simulator now gives {t_obs}")
+    dataset = LeRobotDataset.resume(config.repo_id, root=config.root)
+    manifest.tasks += [task for task in (task_name(t) for t in config.tasks) if task not in manifest.tasks]
+    return dataset, manifest
+
+
+def _finish(dataset: LeRobotDataset, manifest: RecordingManifest, config: RecordConfig) -> None:
+    """Leave a loadable dataset with every finished episode, its side file and its card."""
+    dataset.clear_episode_buffer()  # drop an episode whose writing failed; a no-op between episodes
+    dataset.finalize()
+    manifest.write(config.root)
+    write_dataset_card(config.root, manifest, dataset.meta.info, config.repo_id)
+
+
+def _keep_episode(dataset, manifest: RecordingManifest, episode: Episode, task: str, profile: str, seed: int) -> None:
+    """Write the episode and its manifest entry as one step that Ctrl-C cannot split."""
+    with interrupts_deferred():
+        write_episode(dataset, episode, sample_stride(DATASET_FPS, SENSOR_RATE_HZ), FUTURE_LENGTH)
+        manifest.episodes.append(
+            EpisodeRecord(
+                episode_index=dataset.meta.total_episodes - 1,
+                task=task_name(task),
+                instruction=episode.instruction,
+                human_profile=profile,
+                seed=seed,
+                success=episode.success,
+                frames=len(episode.frames),
+                modes=episode.modes,
+            )
+        )
+        manifest.next_attempt += 1
+
+
+def _record_episodes(config, dataset, manifest: RecordingManifest, simulators, summary: RecordSummary) -> None:
+    max_attempts = config.max_attempts or 3 * config.episodes
+    start = time.perf_counter()
+    with tqdm(total=config.episodes, unit="episode", desc=f"recording {config.repo_id}", dynamic_ncols=True) as bar:
+        while summary.kept < config.episodes and summary.attempts < max_attempts:
+            attempt = manifest.next_attempt
+            task = config.tasks[attempt % len(config.tasks)]
+            seed = config.seed + attempt
+            profile = profile_for_episode(config.human_profile, seed)
+            episode = run_episode(*simulators.get(task, profile), seed=seed)
+            keep = episode.success or config.keep_failed
+            if keep:
+                _keep_episode(dataset, manifest, episode, task, profile, seed)
+                summary.kept += 1
+                summary.frames += len(episode.frames)
+            else:
+                manifest.next_attempt += 1
+                manifest.dropped_episodes += 1
+                summary.dropped += 1
+            summary.attempts += 1
+            summary.successes += episode.success
+            summary.seconds = time.perf_counter() - start
+            bar.set_postfix(
+                frames_per_s=f"{summary.frames / summary.seconds:.1f}",
+                success=f"{summary.successes}/{summary.attempts}",
+                dropped=summary.dropped,
+                refresh=not keep,
+            )
+            bar.update(int(keep))
+    if summary.kept < config.episodes:
+        print(f"warning: only {summary.kept} of {config.episodes} episodes kept in {max_attempts} attempts", file=sys.stderr)
+
+
+def record(config: RecordConfig) -> RecordSummary:
+    """Record `config.episodes` kept episodes; the dataset is finalized however this returns or raises."""
+    check_config(config)
+    summary = RecordSummary(root=Path(config.root))
+    simulators = SimulatorPool(config.image_size)
+    dataset = None
+    try:
+        first_env, _ = simulators.get(config.tasks[0], profile_for_episode(config.human_profile, config.seed))
+        dataset, manifest = _open_dataset(config, t_obs=first_env.observation_space["human"].shape[0])
+        try:
+            _record_episodes(config, dataset, manifest, simulators, summary)
+        finally:
+            with interrupts_deferred():
+                _finish(dataset, manifest, config)
+            summary.total_episodes = dataset.meta.total_episodes
+    except BaseException:
+        if dataset is None and not config.resume and Path(config.root).exists():
+            shutil.rmtree(config.root)  # nothing was recorded: leave no half-created dataset behind
+        raise
+    finally:
+        simulators.close()
+    if config.push_to_hub:
+        dataset.push_to_hub(tags=CARD_TAGS, license=CARD_LICENSE, **card_fields(manifest, dataset.meta.features))
+    return summary
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="ur5hrc-record", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--task", nargs="+", required=True, help="one or more task ids, e.g. GuidedPlace-v0")
+    parser.add_argument("--episodes", type=int, required=True, help="episodes to keep (all tasks together)")
+    parser.add_argument("--root", type=Path, required=True, help="dataset directory (must not exist)")
+    parser.add_argument("--repo-id", required=True, help="dataset id, e.g. local/ur5hrc_place")
+    parser.add_argument(
+        "--human-profile",
+        default="nominal",
+        help=f"{'|'.join(human_profiles())}|{MIXED_PROFILE} (mixed: one profile per episode, drawn from its seed)",
+    )
+    parser.add_argument("--seed", type=int, default=0, help="seed of the first attempt; attempt i uses seed + i")
+    parser.add_argument("--image-size", type=int, default=128, help="square camera images of this many pixels")
+    parser.add_argument("--video", action=argparse.BooleanOptionalAction, default=True, help="AV1 videos, else PNG")
+    parser.add_argument("--resume", action="store_true", help="append to the dataset already in --root")
+    parser.add_argument("--keep-failed", action="store_true", help="keep unsuccessful expert episodes too")
+    parser.add_argument("--max-attempts", type=int, default=None, help="stop after this many episodes were run")
+    parser.add_argument("--push-to-hub", action="store_true", help="upload the dataset and its card when done")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    config = RecordConfig(
+        tasks=args.task,
+        episodes=args.episodes,
+        root=args.root,
+        repo_id=args.repo_id,
+        human_profile=args.human_profile,
+        seed=args.seed,
+        image_size=args.image_size,
+        video=args.video,
+        resume=args.resume,
+        keep_failed=args.keep_failed,
+        max_attempts=args.max_attempts,
+        push_to_hub=args.push_to_hub,
+    )
+    try:
+        check_config(config)
+    except (ValueError, FileExistsError, FileNotFoundError) as error:
+        print(f"ur5hrc-record: error: {error}", file=sys.stderr)
+        return 2
+    try:
+        summary = record(config)
+    except KeyboardInterrupt:
+        print(f"ur5hrc-record: interrupted; {config.root} keeps every finished episode", file=sys.stderr)
+        return 130
+    print(
+        f"kept {summary.kept} episodes ({summary.frames} frames, {summary.frames / max(summary.seconds, 1e-9):.1f} "
+        f"frames/s), dropped {summary.dropped} unsuccessful; {summary.total_episodes} episodes in {summary.root}"
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,67 @@
+"""One expert episode in the simulator, kept in memory as dataset frames without labels.
+
+An episode is buffered whole before it is written: its labels need its later frames, and a failed
+episode can then be dropped without touching the dataset.
+"""
+
+from dataclasses import dataclass, field
+
+import gymnasium as gym
+import numpy as np
+
+from .features import CAMERA_KEYS, MODE_KEY, MODE_NAMES
+
+
+@dataclass
+class Episode:
+    instruction: str
+    frames: list[dict] = field(default_factory=list)
+    success: bool = False
+
+    @property
+    def modes(self) -> list[int]:
+        return sorted({int(frame[MODE_KEY][0]) for frame in self.frames})
+
+
+def task_instruction(env: gym.Env) -> str:
+    """The language instruction the env gives the policy for the current episode."""
+    for name in ("task_description", "task"):
+        value = getattr(env.unwrapped, name, None)
+        if isinstance(value, str) and value:
+            return value
+    raise AttributeError(f"{env.spec.id if env.spec else env} has no `task_description` string attribute")
+
+
+def collaboration_mode(info: dict) -> int:
+    if "mode" not in info:
+        raise KeyError(f"the env's info has no 'mode' (keys: {sorted(info)})")
+    mode = int(info["mode"])
+    if mode not in MODE_NAMES:
+        raise ValueError(f"info['mode'] must be one of {sorted(MODE_NAMES)}, got {info['mode']!r}")
+    return mode
+
+
+def dataset_frame(observation: dict, info: dict, action: np.ndarray) -> dict:
+    """The dataset frame of one policy step: what the policy saw, what the expert did, and the mode."""
+    frame = {key: np.array(observation["pixels"][key.rsplit(".", 1)[-1]], dtype=np.uint8) for key in CAMERA_KEYS}
+    frame["observation.state"] = np.array(observation["agent_pos"], dtype=np.float32)
+    for name in ("force", "motion", "human"):
+        frame[f"observation.{name}"] = np.array(observation[name], dtype=np.float32)
+    frame["action"] = np.array(action, dtype=np.float32)
+    frame[MODE_KEY] = np.array([collaboration_mode(info)], dtype=np.int64)
+    return frame
+
+
+def run_episode(env: gym.Env, expert, seed: int) -> Episode:
+    """Roll the expert out from `env.reset(seed=seed)` until the episode terminates or is truncated."""
+    observation, info = env.reset(seed=seed)
+    expert.reset()
+    episode = Episode(instruction=task_instruction(env))
+    done = False
+    while not done:
+        action = np.asarray(expert(observation), dtype=np.float32)
+        episode.frames.append(dataset_frame(observation, info, action))
+        observation, _, terminated, truncated, info = env.step(action)
+        done = terminated or truncated
+    episode.success = bool(info["is_success"])
+    return episode

@@ -1,0 +1,294 @@
+"""The physical simulation: MuJoCo model, the 100 Hz control tick, gripper and grasp, sensing.
+
+One controller tick (10 ms) = control from the last sensed state, 5 physics steps
+of 2 ms, then sensing at the new time (`mj_step1` leaves kinematics, Jacobians
+and contacts fresh for the next tick, so nothing is computed twice).
+
+Grasping simplification: a parallel gripper closes on the object by friction
+contacts, but the hold itself is a weld equality (`grasp`) switched on when the
+gripper is commanded closed and both fingers touch the same object, and off when
+the gripper opens. The weld carries the payload, so its weight reaches the F/T
+sensor as on the real arm.
+"""
+
+from importlib import resources
+
+import mujoco
+import numpy as np
+
+from .controller import CartesianImpedanceController, ImpedanceGains
+from .ft_sensor import FTSensor
+from .history import HistoryWindow
+from .human import ScriptedHuman
+from .kinematics import cross3, tool_matrix, tool_rotvec
+
+PHYSICS_DT = 0.002
+CONTROL_DT = 0.01
+PHYSICS_STEPS_PER_TICK = 5
+FINGER_TRAVEL = 0.04  # m per finger
+ARM_DOF = 6
+N_OBJECTS = 3
+SHAPES = ("cube", "cylinder", "block")
+SHAPE_HALF_HEIGHT = {"cube": 0.02, "cylinder": 0.025, "block": 0.035}
+HIDDEN_GROUP = 4  # geom group the renderer never shows (inactive object shapes)
+OBSTACLE_GROUP = 3  # geom group of the obstacles: physical, hidden from the cameras
+
+
+def load_model() -> mujoco.MjModel:
+    path = resources.files("lerobot_env_ur5hrc") / "assets" / "ur5hrc.xml"
+    return mujoco.MjModel.from_xml_path(str(path))
+
+
+class UR5Sim:
+    def __init__(self, obs_window: int, ft_noise_std: tuple[float, float] = (0.1, 0.005),
+                 gains: ImpedanceGains = ImpedanceGains()):
+        self.model = load_model()
+        self.data = mujoco.MjData(self.model)
+        m = self.model
+        assert abs(m.opt.timestep - PHYSICS_DT) < 1e-12
+        self.tcp_id = m.site("tcp").id
+        self.handle_id = m.site("handle").id
+        self.tool_body = m.body("tool").id
+        self.hand_mocap = m.body_mocapid[m.body("hand").id]
+        self.finger_geoms = (m.geom("finger_left").id, m.geom("finger_right").id)
+        self.finger_qpos = (m.joint("finger_left").qposadr[0], m.joint("finger_right").qposadr[0])
+        self.grasp_eq = m.equality("grasp").id
+        self.object_names = [f"obj_{i}" for i in range(N_OBJECTS)]
+        self.object_bodies = {n: m.body(n).id for n in self.object_names}
+        self.shape_geoms = {n: {s: m.geom(f"{n}_{s}").id for s in SHAPES} for n in self.object_names}
+        self._geom_to_object = {g: n for n, geoms in self.shape_geoms.items() for g in geoms.values()}
+        self.object_qpos = {n: m.jnt_qposadr[m.body_jntadr[b]] for n, b in self.object_bodies.items()}
+        self.object_dof = {n: m.jnt_dofadr[m.body_jntadr[b]] for n, b in self.object_bodies.items()}
+        self.object_shape = {n: SHAPES[0] for n in self.object_names}
+        self.obstacle_geoms = (m.geom("obstacle_low").id, m.geom("obstacle_high").id)
+        self.check_obstacle_contact = False  # set by tasks that place an obstacle
+        self.controller = CartesianImpedanceController(gains, m.actuator_ctrlrange[:ARM_DOF, 1].copy())
+        self.ft = FTSensor(m, self.data, ft_noise_std)
+        self.torque_limits = m.actuator_ctrlrange[:ARM_DOF, 1].copy()
+
+        self.force_history = HistoryWindow(obs_window, 6)
+        self.motion_history = HistoryWindow(obs_window, 6)
+        self.human_history = HistoryWindow(obs_window, 6)
+
+        self.jac = np.zeros((6, m.nv))  # TCP [Jp; Jr]
+        self.jacp, self.jacr = self.jac[:3], self.jac[3:]
+        self.ee_pos = np.zeros(3)
+        self.ee_mat = np.eye(3)
+        self.twist = np.zeros(6)  # TCP [v, w]
+        self.ee_vel, self.ee_angvel = self.twist[:3], self.twist[3:]
+        self.handle_pos = np.zeros(3)
+        self.handle_vel = np.zeros(3)
+        self.target_pos = np.zeros(3)
+        self.target_quat = np.array([1.0, 0.0, 0.0, 0.0])
+        self.gripper_command = 0.0
+        self.held_object: str | None = None
+        self.contact_obstacle = False
+        self.human: ScriptedHuman | None = None
+        self._ft_row = np.zeros(6)
+        self._motion_row = np.zeros(6)
+        self._human_row = np.zeros(6)
+        self._noise = np.zeros((10, 6))
+        self._noise_index = 0
+        self._rng = np.random.default_rng(0)
+
+    # ---------------------------------------------------------------- reset
+    def reset(self, q_arm: np.ndarray, rng: np.random.Generator, human: ScriptedHuman) -> None:
+        """Arm at rest in q_arm, gripper open, nothing held; objects must be placed before `settle`."""
+        m, d = self.model, self.data
+        mujoco.mj_resetData(m, d)
+        d.qpos[:ARM_DOF] = q_arm
+        d.eq_active[self.grasp_eq] = 0
+        self.held_object = None
+        self.gripper_command = 0.0
+        self.contact_obstacle = False
+        self.check_obstacle_contact = False
+        self.human = human
+        self._rng = rng
+        mujoco.mj_forward(m, d)
+        self._sense()
+        self.set_target(self.ee_pos.copy(), tool_rotvec(self.ee_mat), 0.0)
+
+    def settle(self) -> None:
+        """Call after placing objects: recompute state and start fresh histories."""
+        mujoco.mj_forward(self.model, self.data)
+        self.contact_obstacle = False
+        self._sense()
+        self._refresh_noise()
+        self.force_history.fill(self.ft.measure(self._noise[0]))
+        self.motion_history.fill(self._motion_row)
+        self.human_history.fill(self._human_row)
+
+    def solve_ik(self, pos: np.ndarray, rotvec: np.ndarray, q_seed: np.ndarray, iters: int = 200) -> np.ndarray:
+        """Damped least-squares IK of the TCP (reset only; uses a scratch MjData)."""
+        m = self.model
+        d = mujoco.MjData(m)
+        d.qpos[:ARM_DOF] = q_seed
+        target_mat = tool_matrix(rotvec)
+        err, jac = np.zeros(6), np.zeros((6, m.nv))
+        quat_t, quat_c, quat_e = np.zeros(4), np.zeros(4), np.zeros(4)
+        mujoco.mju_mat2Quat(quat_t, target_mat.ravel())
+        for _ in range(iters):
+            mujoco.mj_kinematics(m, d)
+            mujoco.mj_comPos(m, d)
+            err[:3] = pos - d.site_xpos[self.tcp_id]
+            mujoco.mju_mat2Quat(quat_c, d.site_xmat[self.tcp_id])
+            mujoco.mju_negQuat(quat_c, quat_c)
+            mujoco.mju_mulQuat(quat_e, quat_t, quat_c)
+            mujoco.mju_quat2Vel(err[3:], quat_e, 1.0)
+            if np.abs(err).max() < 1e-7:
+                break
+            mujoco.mj_jacSite(m, d, jac[:3], jac[3:], self.tcp_id)
+            arm = jac[:, :ARM_DOF]
+            d.qpos[:ARM_DOF] += arm.T @ np.linalg.solve(arm @ arm.T + 1e-6 * np.eye(6), err)
+        if np.abs(err).max() > 1e-4:
+            raise ValueError(f"IK did not converge for position {pos} rotvec {rotvec} (error {np.abs(err).max():.2e})")
+        return d.qpos[:ARM_DOF].copy()
+
+    # ---------------------------------------------------------------- commands
+    def set_target(self, pos: np.ndarray, rotvec: np.ndarray, gripper: float) -> None:
+        self.target_pos[:] = pos
+        mujoco.mju_mat2Quat(self.target_quat, tool_matrix(rotvec).ravel())
+        self.gripper_command = float(gripper)
+
+    def place_object(self, name: str, shape: str, rgba: tuple, pos: np.ndarray, yaw: float = 0.0) -> None:
+        """Give object `name` its shape (the other shape geoms go contact-free and hidden) and pose."""
+        m = self.model
+        for other, geom in self.shape_geoms[name].items():
+            active = other == shape
+            m.geom_contype[geom] = 1 if active else 0
+            m.geom_conaffinity[geom] = 3 if active else 0
+            m.geom_group[geom] = 0 if active else HIDDEN_GROUP
+            if active:
+                m.geom_rgba[geom] = rgba
+        self.object_shape[name] = shape
+        adr, dof = self.object_qpos[name], self.object_dof[name]
+        self.data.qpos[adr : adr + 3] = pos
+        self.data.qpos[adr + 3 : adr + 7] = [np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
+        self.data.qvel[dof : dof + 6] = 0.0
+
+    def place_mocap(self, body: str, pos: np.ndarray) -> None:
+        """Move a static scene body (obstacle, slot); call after `reset`, which restores the defaults."""
+        self.data.mocap_pos[self.model.body_mocapid[self.model.body(body).id]] = pos
+
+    # ---------------------------------------------------------------- stepping
+    def run_ticks(self, n_ticks: int) -> None:
+        for _ in range(n_ticks):
+            self._tick()
+        self._update_grasp()
+
+    def _tick(self) -> None:
+        m, d = self.model, self.data
+        human = self.human
+        f_h = human.tick(d.time, CONTROL_DT, self.handle_pos, self.handle_vel)
+        if human.coupled:
+            # xfrc_applied acts at the body COM: add the moment of f_h about it.
+            xfrc = d.xfrc_applied[self.tool_body]
+            xfrc[:3] = f_h
+            xfrc[3:] = cross3(self.handle_pos - d.xipos[self.tool_body], f_h)
+        else:
+            d.xfrc_applied[self.tool_body] = 0.0
+        d.mocap_pos[self.hand_mocap] = human.hand_pos
+        d.ctrl[:ARM_DOF] = self.controller.torques(
+            self.ee_pos, self.ee_mat.ravel(), self.twist, self.jac[:, :ARM_DOF],
+            d.qvel[:ARM_DOF], d.qfrc_bias[:ARM_DOF], self.target_pos, self.target_quat,
+        )
+        d.ctrl[ARM_DOF : ARM_DOF + 2] = FINGER_TRAVEL * (1.0 - self.gripper_command)
+        mujoco.mj_step2(m, d)
+        mujoco.mj_step(m, d, nstep=PHYSICS_STEPS_PER_TICK - 1)
+        mujoco.mj_step1(m, d)
+        self._sense()
+        if self._noise_index == len(self._noise):
+            self._refresh_noise()
+        self.force_history.push(self.ft.measure(self._noise[self._noise_index]))
+        self._noise_index += 1
+        self.motion_history.push(self._motion_row)
+        self.human_history.push(self._human_row)
+        if self.check_obstacle_contact and d.ncon and not self.contact_obstacle:
+            geoms = d.contact.geom
+            self.contact_obstacle = bool(((geoms == self.obstacle_geoms[0]) | (geoms == self.obstacle_geoms[1])).any())
+
+    def _refresh_noise(self) -> None:
+        self._noise = self._rng.standard_normal((10, 6))
+        self._noise_index = 0
+
+    def _sense(self) -> None:
+        """Read the TCP, handle and hand state at the current time (kinematics are fresh)."""
+        m, d = self.model, self.data
+        mujoco.mj_jacSite(m, d, self.jacp, self.jacr, self.tcp_id)
+        np.matmul(self.jac[:, :ARM_DOF], d.qvel[:ARM_DOF], out=self.twist)
+        self.ee_pos = d.site_xpos[self.tcp_id].copy()
+        self.ee_mat = d.site_xmat[self.tcp_id].reshape(3, 3).copy()
+        self.handle_pos = d.site_xpos[self.handle_id].copy()
+        self.handle_vel = self.ee_vel + cross3(self.ee_angvel, self.handle_pos - self.ee_pos)
+        self._motion_row[:3] = self.ee_pos
+        self._motion_row[3:] = self.ee_vel
+        if self.human is not None:
+            self._human_row[:3] = self.human.hand_pos
+            self._human_row[3:] = self.human.hand_vel
+
+    # ---------------------------------------------------------------- grasp
+    def _touching_fingers(self) -> dict[str, int]:
+        d = self.data
+        touches: dict[str, int] = {}
+        for geom_pair in d.contact.geom[: d.ncon]:
+            a, b = int(geom_pair[0]), int(geom_pair[1])
+            for finger, other in ((a, b), (b, a)):
+                if finger in self.finger_geoms and other in self._geom_to_object:
+                    name = self._geom_to_object[other]
+                    touches[name] = touches.get(name, 0) | (1 << self.finger_geoms.index(finger))
+        return touches
+
+    def _update_grasp(self) -> None:
+        m, d = self.model, self.data
+        if self.gripper_command < 0.5:
+            if self.held_object is not None:
+                d.eq_active[self.grasp_eq] = 0
+                self.held_object = None
+            return
+        if self.held_object is not None:
+            return
+        for name, fingers in self._touching_fingers().items():
+            if fingers == 0b11:
+                self._weld(name)
+                return
+
+    def _weld(self, name: str) -> None:
+        """Attach `name` to the tool at its current relative pose."""
+        m, d = self.model, self.data
+        body = self.object_bodies[name]
+        m.eq_obj2id[self.grasp_eq] = body
+        tool_mat = d.xmat[self.tool_body].reshape(3, 3)
+        rel_pos = tool_mat.T @ (d.xpos[body] - d.xpos[self.tool_body])
+        tool_quat_conj = np.zeros(4)
+        rel_quat = np.zeros(4)
+        mujoco.mju_negQuat(tool_quat_conj, d.xquat[self.tool_body])
+        mujoco.mju_mulQuat(rel_quat, tool_quat_conj, d.xquat[body])
+        # weld data: anchor (3), relative pose of body2 in body1 (pos 3, quat 4), torque scale
+        m.eq_data[self.grasp_eq, 0:3] = 0.0
+        m.eq_data[self.grasp_eq, 3:6] = rel_pos
+        m.eq_data[self.grasp_eq, 6:10] = rel_quat
+        m.eq_data[self.grasp_eq, 10] = 1.0
+        d.eq_active[self.grasp_eq] = 1
+        self.held_object = name
+
+    # ---------------------------------------------------------------- state
+    @property
+    def gripper_closure(self) -> float:
+        q = self.data.qpos
+        return 1.0 - (q[self.finger_qpos[0]] + q[self.finger_qpos[1]]) / (2 * FINGER_TRAVEL)
+
+    def agent_pos(self) -> np.ndarray:
+        out = np.empty(13, dtype=np.float32)
+        out[:6] = self.data.qpos[:ARM_DOF]
+        out[6] = self.gripper_closure
+        out[7:10] = self.ee_pos
+        out[10:13] = tool_rotvec(self.ee_mat)
+        return out
+
+    def object_pos(self, name: str) -> np.ndarray:
+        return self.data.xpos[self.object_bodies[name]].copy()
+
+    def robot_force(self) -> np.ndarray:
+        """f_r: the controller's commanded force at the EE, base frame."""
+        return self.controller.wrench[:3].copy()
+

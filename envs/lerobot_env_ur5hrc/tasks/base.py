@@ -1,0 +1,102 @@
+"""What every task shares: the interaction modes, the object layout, the start pose."""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..human import HumanProfile, ScriptedHuman
+from ..sim import N_OBJECTS, SHAPE_HALF_HEIGHT, SHAPES, UR5Sim
+
+MODE_AUTONOMOUS, MODE_REMOTE, MODE_PHYSICAL = 0, 1, 2
+
+COLOURS = {
+    "red": (0.85, 0.15, 0.12, 1.0),
+    "green": (0.15, 0.65, 0.2, 1.0),
+    "blue": (0.15, 0.3, 0.85, 1.0),
+    "yellow": (0.95, 0.85, 0.1, 1.0),
+    "white": (0.95, 0.95, 0.95, 1.0),
+    "black": (0.05, 0.05, 0.05, 1.0),
+}
+
+# Arm configuration family (elbow up, wrist down) that seeds every IK solve.
+Q_SEED = np.array([np.pi, -np.pi / 2, np.pi / 2, -np.pi / 2, -np.pi / 2, 0.0])
+# Where the human's hand rests when it is not involved (out of the way, on the human's side).
+HAND_REST = np.array([0.95, 0.0, 0.35])
+# Handle-to-TCP offset with the tool pointing down: the hand holds the gripper body above the fingers.
+HANDLE_ABOVE_TCP = 0.08
+
+
+@dataclass
+class SceneObject:
+    name: str  # simulator body
+    colour: str
+    shape: str
+    yaw: float
+
+    @property
+    def description(self) -> str:
+        return f"{self.colour} {self.shape}"
+
+    @property
+    def half_height(self) -> float:
+        return SHAPE_HALF_HEIGHT[self.shape]
+
+
+class Task:
+    """A task's rules. The env calls `reset` once per episode and `update` once per env step."""
+
+    name: str
+    max_episode_steps: int
+
+    def __init__(self):
+        self.mode = MODE_AUTONOMOUS
+        self.instruction = ""
+        self.human: ScriptedHuman | None = None
+        self.intent_changed = False
+
+    def reset(self, sim: UR5Sim, rng: np.random.Generator, profile: HumanProfile) -> None:
+        raise NotImplementedError
+
+    def update(self, sim: UR5Sim) -> None:
+        """Phase logic at 10 Hz (after the env step's 10 controller ticks)."""
+        raise NotImplementedError
+
+    def is_success(self, sim: UR5Sim) -> bool:
+        raise NotImplementedError
+
+    def is_failure(self, sim: UR5Sim) -> bool:
+        return False
+
+    # ---- shared helpers ----
+    def start_arm(self, sim: UR5Sim, rng: np.random.Generator, tcp: np.ndarray, human: ScriptedHuman) -> None:
+        q = sim.solve_ik(tcp, np.zeros(3), Q_SEED)
+        sim.reset(q, rng, human)
+        self.human = human
+
+    def layout_objects(self, sim: UR5Sim, rng: np.random.Generator) -> list[SceneObject]:
+        """Three distinct (colour, shape) objects at non-overlapping spots in front of the robot."""
+        combos = [(c, s) for c in COLOURS for s in SHAPES]
+        picks = rng.choice(len(combos), size=N_OBJECTS, replace=False)
+        spots = _spread_points(rng, N_OBJECTS, low=(0.40, -0.17), high=(0.62, 0.17), min_gap=0.10)
+        objects = []
+        for name, pick, (x, y) in zip(sim.object_names, picks, spots, strict=True):
+            colour, shape = combos[pick]
+            yaw = 0.0 if shape == "cylinder" else float(rng.uniform(-0.4, 0.4))
+            obj = SceneObject(name, colour, shape, yaw)
+            sim.place_object(name, shape, COLOURS[colour], np.array([x, y, obj.half_height + 0.0005]), yaw)
+            objects.append(obj)
+        return objects
+
+    def object_at_hand(self, sim: UR5Sim, obj: SceneObject, radius: float = 0.05) -> bool:
+        return sim.held_object == obj.name and np.linalg.norm(sim.object_pos(obj.name) - self.human.hand_pos) < radius
+
+
+def _spread_points(rng, n, low, high, min_gap, tries=1000):
+    points: list[np.ndarray] = []
+    for _ in range(tries):
+        p = rng.uniform(low, high)
+        if all(np.linalg.norm(p - q) >= min_gap for q in points):
+            points.append(p)
+            if len(points) == n:
+                return points
+    raise RuntimeError(f"could not place {n} objects {min_gap} m apart in {low}..{high}")

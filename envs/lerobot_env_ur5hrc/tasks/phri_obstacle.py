@@ -1,0 +1,100 @@
+"""PHRIObstacle: physical guidance around an obstacle the robot cannot see (paper Sec. V-A).
+
+Robot and human hold the EE together and move along a straight shared path from
+A to B. On the path stands an obstacle that the cameras do not render: a low
+wide one (the human guides the arm over it) or a high pillar (around it, on the
+robot's side, so the arm never straddles it). The human notices it at a
+profile-dependent distance, redirects the latent goal through two via points,
+then lets go; the robot must finish to B alone.
+Success: TCP within 3 cm of B after the release, and no contact with the obstacle
+(contact ends the episode).
+"""
+
+import numpy as np
+
+from ..human import HumanProfile, ScriptedHuman
+from ..sim import UR5Sim
+from .base import HAND_REST, HANDLE_ABOVE_TCP, MODE_AUTONOMOUS, MODE_PHYSICAL, Task
+
+LOW_HALF_SIZE = np.array([0.10, 0.05, 0.11])  # matches obstacle_low in the MJCF
+HIGH_HALF_SIZE = np.array([0.05, 0.05, 0.25])  # obstacle_high
+GRIPPER_HALF_LENGTH = 0.055  # gripper extent along the path (tool y)
+GRIPPER_HALF_WIDTH = 0.03  # across the path (tool x)
+CLEARANCE = 0.035
+SUCCESS_RADIUS = 0.03
+
+
+class PHRIObstacle(Task):
+    name = "PHRIObstacle"
+    max_episode_steps = 200
+
+    def reset(self, sim: UR5Sim, rng: np.random.Generator, profile: HumanProfile) -> None:
+        x, z = rng.uniform(0.45, 0.55), rng.uniform(0.14, 0.18)
+        sign = rng.choice([-1.0, 1.0])
+        self.start = np.array([x, -sign * rng.uniform(0.30, 0.36), z])
+        self.target = np.array([x, sign * rng.uniform(0.30, 0.36), z])
+        self.direction = (self.target - self.start) / np.linalg.norm(self.target - self.start)
+        self.kind = str(rng.choice(["low", "high"]))
+        centre = self.start + rng.uniform(0.42, 0.58) * (self.target - self.start)
+        centre[0] += rng.uniform(-0.02, 0.02)
+        self.obstacle_centre = centre
+
+        entry = centre - self.direction * (LOW_HALF_SIZE[1] + GRIPPER_HALF_LENGTH + CLEARANCE)
+        exit_ = centre + self.direction * (LOW_HALF_SIZE[1] + GRIPPER_HALF_LENGTH + CLEARANCE)
+        if self.kind == "low":
+            top = z + rng.uniform(-0.005, 0.04)
+            obstacle_pos = np.array([centre[0], centre[1], top - LOW_HALF_SIZE[2]])
+            lift = np.array([0.0, 0.0, top - z + 0.06])
+            self.via = [entry + lift, exit_ + lift]
+        else:
+            obstacle_pos = np.array([centre[0], centre[1], HIGH_HALF_SIZE[2] - rng.uniform(0.0, 0.05)])
+            side = np.array([-(HIGH_HALF_SIZE[0] + GRIPPER_HALF_WIDTH + 0.06), 0.0, 0.0])
+            self.via = [entry + side, exit_ + side]
+
+        offset = np.array([0.0, 0.0, HANDLE_ABOVE_TCP])
+        human = ScriptedHuman(profile, rng, self.start + offset)
+        self.start_arm(sim, rng, self.start, human)
+        used = "obstacle_low" if self.kind == "low" else "obstacle_high"
+        sim.place_mocap(used, obstacle_pos)  # the other one stays parked off the table
+        sim.check_obstacle_contact = True
+        self.layout_objects(sim, rng)  # decoration: they sit below the path
+        sim.settle()
+        human.grab(sim.data.time, sim.handle_pos)
+        # A conflicting human first heads for a target of its own, then agrees on B.
+        self.disagree_until = None
+        if rng.random() < profile.disagreement:
+            human.move_to(self.target + offset + np.array([rng.choice([-0.08, 0.08]), 0.0, 0.0]))
+            self.disagree_until = rng.uniform(0.8, 1.4)
+        else:
+            human.move_to(self.target + offset)
+        # The human notices the obstacle early enough to react (its delay at peak speed) and still turn.
+        peak_speed = 1.875 * profile.speed
+        self.notice_distance = LOW_HALF_SIZE[1] + GRIPPER_HALF_LENGTH + CLEARANCE + 0.06 + profile.reaction_delay * peak_speed
+        self.noticed = False
+        self.released = False
+        self.mode = MODE_PHYSICAL
+        self.instruction = "move with me to the goal and follow my guidance around what you cannot see"
+
+    def update(self, sim: UR5Sim) -> None:
+        t, human = sim.data.time, self.human
+        offset = np.array([0.0, 0.0, HANDLE_ABOVE_TCP])
+        if self.disagree_until is not None and t >= self.disagree_until:
+            human.redirect(t, [self.target + offset])
+            self.disagree_until = None
+        along = (self.obstacle_centre - sim.ee_pos) @ self.direction
+        if not self.noticed and along < self.notice_distance:
+            human.redirect(t, [p + offset for p in self.via])
+            self.noticed = True
+            self.disagree_until = None
+        if self.noticed and not self.released and human.finished(t):
+            if np.linalg.norm(sim.handle_pos - human.goal) < 0.03:
+                human.release(t)
+                human.move_to(HAND_REST)
+                self.released = True
+                self.mode = MODE_AUTONOMOUS
+
+    def is_success(self, sim: UR5Sim) -> bool:
+        return self.released and not sim.contact_obstacle and np.linalg.norm(sim.ee_pos - self.target) < SUCCESS_RADIUS
+
+    def is_failure(self, sim: UR5Sim) -> bool:
+        return sim.contact_obstacle

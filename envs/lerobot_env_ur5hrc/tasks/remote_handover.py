@@ -1,0 +1,57 @@
+"""RemoteHandover: remote cooperation, "hand me the <colour> <shape>".
+
+The human's hand enters, points at the named object (hovers above it), then
+waits at a random handover place. Some humans (always a conflicting one) move
+the handover place once the robot has picked the object up: an intent change.
+Success: the named object held within 5 cm of the hand.
+"""
+
+import numpy as np
+
+from ..human import HumanProfile, ScriptedHuman
+from ..sim import UR5Sim
+from .base import HAND_REST, MODE_REMOTE, Task
+
+NEW_PLACE_PROBABILITY = 0.25  # on top of the profile's disagreement
+
+
+def random_handover_place(rng: np.random.Generator) -> np.ndarray:
+    return np.array([rng.uniform(0.55, 0.68), rng.uniform(-0.22, 0.22), rng.uniform(0.22, 0.36)])
+
+
+def random_start_tcp(rng: np.random.Generator) -> np.ndarray:
+    return np.array([rng.uniform(0.35, 0.42), rng.uniform(-0.1, 0.1), rng.uniform(0.28, 0.33)])
+
+
+class RemoteHandover(Task):
+    name = "RemoteHandover"
+    max_episode_steps = 250
+
+    def reset(self, sim: UR5Sim, rng: np.random.Generator, profile: HumanProfile) -> None:
+        hand_start = HAND_REST + np.array([0.0, rng.uniform(-0.2, 0.2), 0.0])
+        human = ScriptedHuman(profile, rng, hand_start)
+        self.start_arm(sim, rng, random_start_tcp(rng), human)
+        objects = self.layout_objects(sim, rng)
+        self.target = objects[rng.integers(len(objects))]
+        sim.settle()
+        self.handover_place = random_handover_place(rng)
+        human.move_to(sim.object_pos(self.target.name) + np.array([0.0, 0.0, 0.16]))  # point at it
+        human.wait(1.0)
+        human.move_to(self.handover_place)
+        self.new_place = None
+        if rng.random() < NEW_PLACE_PROBABILITY + (1 - NEW_PLACE_PROBABILITY) * profile.disagreement:
+            place = random_handover_place(rng)
+            while np.linalg.norm(place - self.handover_place) < 0.12:
+                place = random_handover_place(rng)
+            self.new_place = place
+        self.mode = MODE_REMOTE
+        self.instruction = f"hand me the {self.target.description}"
+
+    def update(self, sim: UR5Sim) -> None:
+        if self.new_place is not None and sim.held_object == self.target.name:
+            self.human.redirect(sim.data.time, [self.new_place])
+            self.handover_place = self.new_place
+            self.new_place = None
+
+    def is_success(self, sim: UR5Sim) -> bool:
+        return self.object_at_hand(sim, self.target)

@@ -1,0 +1,1 @@
+"""Per-modality encoders, each mapping one input to tokens of the trunk width."""

@@ -1,0 +1,154 @@
+"""IDAGCPolicy: the LeRobot glue around IDAGCNetwork (losses, chunk queue, ensembling)."""
+
+import logging
+from collections import deque
+
+import torch
+import torch.nn.functional as F
+from lerobot.policies.pretrained import PreTrainedPolicy
+from lerobot.utils.constants import ACTION
+from torch import Tensor
+
+from .configuration_idagc import IDAGCConfig
+from .ensembling import TemporalEnsembler
+from .network import IDAGCNetwork
+
+logger = logging.getLogger(__name__)
+
+
+class IDAGCPolicy(PreTrainedPolicy):
+    """Intent-driven adaptive generalized collaboration policy (IDAGC).
+
+    Loss = alpha * KL(q(Z|X,Y) || p(Z|X)) + beta * recon(Y) + gamma * BC + mode_weight * CE(mode).
+    The intent label Y is normalized here with the dataset's `intent.future` stats (kept
+    as buffers so a saved policy carries them); `predict_intent` returns metres and m/s.
+    """
+
+    config_class = IDAGCConfig
+    name = "idagc"
+
+    def __init__(self, config: IDAGCConfig, dataset_stats: dict[str, dict[str, Tensor]] | None = None, **kwargs):
+        super().__init__(config)
+        config.validate_features()
+        self.config = config
+        self.network = IDAGCNetwork(config)
+        mean, std = self._future_stats(dataset_stats)
+        self.register_buffer("future_mean", mean)
+        self.register_buffer("future_std", std)
+        self._warned: set[str] = set()
+        self.ensembler = (TemporalEnsembler(config.temporal_ensemble_coeff, config.chunk_size)
+                          if config.temporal_ensemble_coeff is not None else None)
+        self.reset()
+
+    def _future_stats(self, dataset_stats: dict | None) -> tuple[Tensor, Tensor]:
+        """Stats of the future label, else of the hand window it continues; identity before loading."""
+        cfg = self.config
+        for key in (cfg.future_key, cfg.human_key, cfg.motion_key):
+            stats = (dataset_stats or {}).get(key)
+            if stats is not None and "mean" in stats and "std" in stats:
+                mean = torch.as_tensor(stats["mean"], dtype=torch.float32).reshape(-1)[-6:]
+                std = torch.as_tensor(stats["std"], dtype=torch.float32).reshape(-1)[-6:]
+                return mean, std.clamp_min(1e-6)
+        return torch.zeros(6), torch.ones(6)
+
+    def get_optim_params(self) -> list:
+        return [p for p in self.parameters() if p.requires_grad]
+
+    def reset(self) -> None:
+        """Call on every env reset: drops queued actions and the ensembler's running averages."""
+        if self.ensembler is not None:
+            self.ensembler.reset()
+        self._action_queue: deque[Tensor] = deque([], maxlen=self.config.n_action_steps)
+
+    def _warn_once(self, key: str, message: str) -> None:
+        if key not in self._warned:
+            self._warned.add(key)
+            logger.warning(message)
+
+    def _labels(self, batch: dict[str, Tensor]) -> tuple[Tensor | None, Tensor | None, Tensor | None]:
+        """(future normalized (B, T, 6), future mask (B, T), mode (B,)), each None when absent."""
+        cfg = self.config
+        future = mask = mode = None
+        if cfg.use_intent:
+            if cfg.future_key in batch:
+                future = (batch[cfg.future_key].float() - self.future_mean) / self.future_std
+                mask = batch.get(cfg.future_mask_key)
+                mask = torch.ones(future.shape[:2], device=future.device) if mask is None else mask.float()
+            else:
+                self._warn_once("future", f"IDAGC: no '{cfg.future_key}' label in the batch: the intent (KL, recon) loss is off.")
+        if cfg.use_mode_head or cfg.use_intent:
+            if cfg.mode_key in batch:
+                mode = batch[cfg.mode_key].long().reshape(-1)
+            elif cfg.use_mode_head:
+                self._warn_once("mode", f"IDAGC: no '{cfg.mode_key}' label in the batch: the mode loss is off.")
+        return future, mask, mode
+
+    def forward(self, batch: dict[str, Tensor], reduction: str = "mean") -> tuple[Tensor, dict[str, float]]:
+        cfg = self.config
+        future, future_mask, mode = self._labels(batch)
+        gating = mode if (cfg.teacher_forced_mode_gating and mode is not None) else None
+        out = self.network(batch, mode_override=gating, future=future, future_mask=future_mask)
+
+        # Behaviour cloning: squared error over the chunk, padded steps excluded.
+        valid = ~batch[f"{ACTION}_is_pad"] if f"{ACTION}_is_pad" in batch else torch.ones(out.actions.shape[:2], dtype=torch.bool, device=out.actions.device)
+        sq = F.mse_loss(out.actions, batch[ACTION], reduction="none").mean(-1)  # (B, chunk)
+        bc = (sq * valid).sum(1) / valid.sum(1).clamp_min(1)
+        per_sample = cfg.gamma * bc
+        info = {"bc": bc.mean().item()}
+
+        if out.intent is not None and out.intent.posterior is not None:
+            kl = out.intent.posterior.kl_to(out.intent.prior)  # (B,)
+            err = F.mse_loss(out.intent.future, future, reduction="none").mean(-1)  # (B, T_fut)
+            recon = (err * future_mask).sum(1) / future_mask.sum(1).clamp_min(1)
+            per_sample = per_sample + cfg.alpha * kl.clamp_min(cfg.kl_free_bits) + cfg.beta * recon
+            info.update(kl=kl.mean().item(), recon=recon.mean().item())
+
+        if out.mode_logits is not None and mode is not None:
+            ce = F.cross_entropy(out.mode_logits, mode, reduction="none")
+            per_sample = per_sample + cfg.mode_weight * ce
+            info.update(mode_ce=ce.mean().item(),
+                        mode_acc=(out.mode_logits.argmax(-1) == mode).float().mean().item())
+
+        loss = per_sample if reduction == "none" else per_sample.mean()
+        info["loss"] = per_sample.mean().item()
+        return loss, info
+
+    @torch.no_grad()
+    def predict_action_chunk(self, batch: dict[str, Tensor], **kwargs) -> Tensor:
+        """(B, chunk, A), normalized; Z is the prior's mean and the mode head gates the HIE."""
+        self.eval()
+        return self.network(batch, sample_z=False).actions
+
+    @torch.no_grad()
+    def select_action(self, batch: dict[str, Tensor], **kwargs) -> Tensor:
+        """(B, A): the ensembled action (a model call every step), or the next queued one of a plain chunk."""
+        self.eval()
+        if self.ensembler is not None:
+            return self.ensembler.update(self.predict_action_chunk(batch))
+        if not self._action_queue:
+            chunk = self.predict_action_chunk(batch)[:, : self.config.n_action_steps]
+            self._action_queue.extend(chunk.transpose(0, 1))
+        return self._action_queue.popleft()
+
+    @torch.no_grad()
+    def predict_mode(self, batch: dict[str, Tensor]) -> Tensor:
+        """(B,) predicted collaboration mode: 0 autonomous, 1 remote, 2 physical."""
+        self.eval()
+        tokens = self.network.encode_observation(batch)
+        logits = self.network.mode_head(tokens) if self.network.mode_head is not None else None
+        return self.network.gating_mode(logits, None, tokens.shape[0], tokens.device)
+
+    @torch.no_grad()
+    def predict_intent(self, batch: dict[str, Tensor], n_samples: int = 1) -> Tensor:
+        """K future-trajectory samples from the prior, (B, K, T_fut, 6) [x, y, z, vx, vy, vz] in dataset units.
+
+        The batch is a preprocessed one (normalized windows, task embedding); the HIE input
+        is gated by the predicted mode, as at inference.
+        """
+        if self.network.intent is None:
+            raise RuntimeError("predict_intent needs the intent encoder (use_intent=true).")
+        if n_samples < 1:
+            raise ValueError(f"n_samples must be >= 1, got {n_samples}.")
+        past = self.network.intent_input(batch, self.predict_mode(batch))
+        futures = self.network.intent.sample_futures(past, n_samples)
+        return futures * self.future_std + self.future_mean

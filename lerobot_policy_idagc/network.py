@@ -1,0 +1,127 @@
+"""The IDAGC network: modality encoders -> mode head -> gated HIE -> causal trunk -> action head.
+
+One forward pass, as in the paper's Fig. 2:
+
+    task embedding -> text MLP ------------------------------> task token (also FiLM condition)
+    each view      -> FiLM ResNet-18 (conditioned on task) --> view tokens
+    state          -> MLP ------------------------------------> state token
+    force window   -> causal conv (+ spectrogram ResNet) -----> force token
+    [task, views, state, force] -> mode head -> mode logits
+    mode selects X (physical: EE motion + force, else: hand track) -> HIE -> Z -> Z token
+    [task, views, state, force, Z, action] -> causal Transformer -> action token -> MLP -> chunk
+"""
+
+from dataclasses import dataclass
+
+import torch
+from torch import Tensor, nn
+
+from .configuration_idagc import NUM_MODES, IDAGCConfig
+from .encoders.force import ForceEncoder
+from .encoders.language import TextEncoder
+from .encoders.state import StateEncoder
+from .encoders.vision import FiLMResNetEncoder
+from .heads import ActionHead, ModeHead
+from .intent import HumanIntentEncoder, IntentOutput
+from .mode_gating import gated_intent_input
+from .trunk import CausalTransformer
+
+# Where the preprocessor puts the cached sentence embedding of the task string.
+TASK_EMBEDDING_KEY = "observation.language.embedding"
+
+
+@dataclass
+class NetworkOutput:
+    actions: Tensor  # (B, chunk, A), normalized
+    mode_logits: Tensor | None  # (B, NUM_MODES)
+    gating_mode: Tensor | None  # (B,) the mode that selected the HIE input
+    intent: IntentOutput | None
+
+
+class IDAGCNetwork(nn.Module):
+    def __init__(self, config: IDAGCConfig):
+        super().__init__()
+        self.config = config
+        d = config.dim_model
+        self.text = TextEncoder(config.text_embedding_dim, d) if config.use_language else None
+        self.vision = FiLMResNetEncoder(d, d, config.vision_norm_groups, config.spatial_softmax_keypoints,
+                                        config.image_resize, config.vision_weights_path)
+        self.state = (StateEncoder(config.input_features[config.state_key].shape[0], d)
+                      if config.use_state else None)
+        self.force = (ForceEncoder(d, config.force_causal_conv, config.force_spectrogram, config.force_conv_channels,
+                                   config.force_conv_layers, config.spectrogram_n_fft, config.spectrogram_hop,
+                                   config.vision_norm_groups)
+                      if config.use_force else None)
+        num_obs_tokens = int(config.use_language) + len(config.camera_keys) + int(config.use_state) + int(config.use_force)
+        self.mode_head = ModeHead(d, num_obs_tokens, config.head_hidden_dim, NUM_MODES) if config.use_mode_head else None
+        if config.use_intent:
+            self.intent = HumanIntentEncoder(
+                input_dim=12, output_dim=6, obs_window=config.obs_window, future_window=config.future_window,
+                dim=config.intent_dim, heads=config.intent_heads, dim_feedforward=config.intent_dim_feedforward,
+                past_layers=config.intent_past_layers, future_layers=config.intent_future_layers,
+                decoder_layers=config.intent_decoder_layers, latent_dim=config.latent_dim, dropout=config.dropout,
+            )
+            self.z_token = nn.Linear(config.latent_dim, d)
+        else:
+            self.intent = None
+        self.action_token = nn.Parameter(torch.randn(1, 1, d) * 0.02)
+        self.trunk = CausalTransformer(d, config.n_heads, config.n_layers, config.dim_feedforward, config.dropout,
+                                       max_tokens=num_obs_tokens + int(config.use_intent) + 1)
+        self.action_head = ActionHead(d, config.head_hidden_dim, config.chunk_size, config.action_dim)
+
+    def encode_observation(self, batch: dict[str, Tensor]) -> Tensor:
+        """[task, views..., state, force] tokens: (B, N_obs, D)."""
+        cfg = self.config
+        tokens = []
+        task = None
+        if self.text is not None:
+            if TASK_EMBEDDING_KEY not in batch:
+                raise KeyError(
+                    f"'{TASK_EMBEDDING_KEY}' missing: run the IDAGC preprocessor (it embeds the 'task' string), "
+                    "or set use_language=false."
+                )
+            task = self.text(batch[TASK_EMBEDDING_KEY])
+            tokens.append(task)
+        images = torch.stack([batch[key] for key in cfg.camera_keys], dim=1)  # (B, V, 3, H, W)
+        b, v = images.shape[:2]
+        condition = None if task is None else task.repeat_interleave(v, dim=0)
+        tokens.extend(self.vision(images.flatten(0, 1), condition).view(b, v, -1).unbind(1))
+        if self.state is not None:
+            tokens.append(self.state(batch[cfg.state_key]))
+        if self.force is not None:
+            tokens.append(self.force(batch[cfg.force_key]))
+        return torch.stack(tokens, dim=1)
+
+    def intent_input(self, batch: dict[str, Tensor], mode: Tensor) -> Tensor:
+        cfg = self.config
+        return gated_intent_input(
+            mode,
+            batch[cfg.motion_key],
+            batch[cfg.human_key] if cfg.use_human_track else None,
+            batch[cfg.force_key] if cfg.use_force else None,
+        )
+
+    def gating_mode(self, mode_logits: Tensor | None, mode_override: Tensor | None, batch_size: int,
+                    device: torch.device) -> Tensor:
+        if mode_override is not None:
+            return mode_override
+        if mode_logits is not None:
+            return mode_logits.argmax(dim=-1)
+        return torch.full((batch_size,), self.config.default_mode, dtype=torch.long, device=device)
+
+    def forward(self, batch: dict[str, Tensor], mode_override: Tensor | None = None, future: Tensor | None = None,
+                future_mask: Tensor | None = None, sample_z: bool = True) -> NetworkOutput:
+        """mode_override (B,) gates the HIE instead of the mode head (teacher forcing in training)."""
+        obs_tokens = self.encode_observation(batch)
+        mode_logits = self.mode_head(obs_tokens) if self.mode_head is not None else None
+        tokens = [obs_tokens]
+        intent = mode = None
+        if self.intent is not None:
+            mode = self.gating_mode(mode_logits, mode_override, obs_tokens.shape[0], obs_tokens.device)
+            # The decoded trajectory only feeds the reconstruction loss: skip it when there is no label.
+            intent = self.intent(self.intent_input(batch, mode), future, future_mask, sample=sample_z,
+                                 decode=future is not None)
+            tokens.append(self.z_token(intent.z).unsqueeze(1))
+        tokens.append(self.action_token.expand(obs_tokens.shape[0], -1, -1))
+        features = self.trunk(torch.cat(tokens, dim=1))
+        return NetworkOutput(self.action_head(features[:, -1]), mode_logits, mode, intent)

@@ -1,0 +1,110 @@
+"""The real `lerobot-train` CLI with IDAGC against the fake hub: train from a hub dataset, push the
+policy, load it back with identical actions; and a push the hub refuses (500) after training."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import torch
+from huggingface_hub import HfApi, snapshot_download
+
+BIN = Path(sys.executable).parent
+# tests/policy/conftest.py's TINY_CONFIG as flags (conftest modules cannot be imported across folders).
+TINY_IDAGC_FLAGS = [
+    "--policy.dim_model=32", "--policy.n_layers=2", "--policy.n_heads=2", "--policy.dim_feedforward=64",
+    "--policy.head_hidden_dim=64", "--policy.intent_dim=32", "--policy.intent_heads=2",
+    "--policy.intent_past_layers=1", "--policy.intent_future_layers=1", "--policy.intent_decoder_layers=1",
+    "--policy.intent_dim_feedforward=64", "--policy.latent_dim=8", "--policy.spatial_softmax_keypoints=8",
+    "--policy.image_resize=32", "--policy.force_spectrogram=false", "--policy.force_conv_channels=16",
+    "--policy.force_conv_layers=3", "--policy.dropout=0.0", "--policy.device=cpu",
+]
+PUSHED_FILES = {
+    "config.json", "model.safetensors", "train_config.json", "README.md",
+    "policy_preprocessor.json", "policy_postprocessor.json",
+}
+
+
+def _lerobot_train(hub, dataset_args: list[str], output_dir: Path, repo_id: str, steps: int):
+    args = [
+        str(BIN / "lerobot-train"), "--policy.type=idagc", *dataset_args, f"--output_dir={output_dir}",
+        "--policy.push_to_hub=true", f"--policy.repo_id={repo_id}", "--num_workers=0", "--batch_size=4",
+        f"--steps={steps}", f"--save_freq={steps}", "--log_freq=5", "--wandb.enable=false",
+        *TINY_IDAGC_FLAGS,
+    ]
+    return subprocess.run(args, capture_output=True, text=True, timeout=400, env=hub.subprocess_env())
+
+
+def _first_frames(repo_id: str, root: Path, n: int) -> dict:
+    from lerobot.datasets.lerobot_dataset import LeRobotDataset
+
+    dataset = LeRobotDataset(repo_id, root=root)
+    frames = [dataset[i] for i in range(n)]
+    batch = {k: torch.stack([f[k] for f in frames]) for k, v in frames[0].items() if isinstance(v, torch.Tensor)}
+    batch["task"] = [f["task"] for f in frames]
+    return batch
+
+
+def _action_chunks(policy_path, batch: dict) -> torch.Tensor:
+    from lerobot.policies.factory import get_policy_class, make_pre_post_processors
+
+    import lerobot_policy_idagc  # noqa: F401  (registers the `idagc` type outside the CLIs)
+
+    policy = get_policy_class("idagc").from_pretrained(policy_path)
+    preprocessor, postprocessor = make_pre_post_processors(policy.config, pretrained_path=str(policy_path))
+    with torch.no_grad():
+        return postprocessor(policy.predict_action_chunk(preprocessor(dict(batch))))
+
+
+@pytest.fixture
+def hub_dataset(hub, recorded_dataset):
+    """The team's recorded simulator dataset, pushed to the fake hub under its repo id."""
+    from lerobot.datasets.lerobot_dataset import LeRobotDataset
+
+    repo_id, root = recorded_dataset
+    LeRobotDataset(repo_id, root=root).push_to_hub()
+    return repo_id, root
+
+
+def test_train_from_hub_dataset_push_policy_and_load_it_back_with_identical_actions(hub, hub_dataset, tmp_path):
+    repo_id, local_root = hub_dataset
+    output_dir = tmp_path / "run"
+
+    result = _lerobot_train(hub, [f"--dataset.repo_id={repo_id}"], output_dir, "user/idagc_tiny", steps=4)
+
+    assert result.returncode == 0, result.stderr[-4000:]
+    # No --dataset.root: the data came from the hub into the (fresh) LeRobot cache.
+    assert any(f"GET /api/datasets/{repo_id}/refs" in line for line in hub.server.request_log)
+    assert any(line.startswith(f"GET /datasets/{repo_id}/resolve/") for line in hub.server.request_log)
+    pushed = set(HfApi().list_repo_files("user/idagc_tiny"))
+    assert PUSHED_FILES <= pushed, sorted(pushed)
+    local_model = output_dir / "checkpoints" / "last" / "pretrained_model"
+    hub_copy = Path(snapshot_download("user/idagc_tiny", cache_dir=tmp_path / "cache"))
+    assert (hub_copy / "model.safetensors").read_bytes() == (local_model / "model.safetensors").read_bytes()
+    card = (hub_copy / "README.md").read_text()
+    assert "idagc" in card and repo_id in card
+
+    batch = _first_frames(repo_id, local_root, n=3)
+    from_hub = _action_chunks("user/idagc_tiny", batch)
+    torch.testing.assert_close(from_hub, _action_chunks(local_model, batch), rtol=0, atol=0)
+    assert from_hub.shape[0] == 3 and from_hub.shape[-1] == 7 and torch.isfinite(from_hub).all()
+
+
+def test_a_push_refused_with_500_fails_clearly_and_keeps_the_local_checkpoint(hub, recorded_dataset, tmp_path):
+    repo_id, root = recorded_dataset
+    hub.server.fail_commits = True
+    output_dir = tmp_path / "run"
+
+    result = _lerobot_train(hub, [f"--dataset.repo_id={repo_id}", f"--dataset.root={root}"], output_dir, "user/refused", steps=2)
+
+    assert result.returncode != 0
+    assert "500" in result.stderr and "HfHubHTTPError" in result.stderr
+    assert hub.token not in result.stdout + result.stderr
+    local_model = output_dir / "checkpoints" / "last" / "pretrained_model"
+    for name in ("config.json", "model.safetensors", "train_config.json", "policy_preprocessor.json"):
+        assert (local_model / name).is_file(), name
+    batch = _first_frames(repo_id, root, n=2)
+    assert torch.isfinite(_action_chunks(local_model, batch)).all()  # the checkpoint still loads and acts
+    assert HfApi().list_repo_files("user/refused") == [".gitattributes"]  # nothing half-pushed

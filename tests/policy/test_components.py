@@ -1,0 +1,164 @@
+"""The network's parts on their own: FiLM, causality, the CVAE, the ensembler, mode gating."""
+
+import math
+
+import pytest
+import torch
+
+from lerobot_policy_idagc.configuration_idagc import MODE_AUTONOMOUS, MODE_PHYSICAL, MODE_REMOTE
+from lerobot_policy_idagc.encoders.force import CausalConvEncoder, ForceEncoder
+from lerobot_policy_idagc.encoders.vision import FiLMResNetEncoder
+from lerobot_policy_idagc.ensembling import TemporalEnsembler
+from lerobot_policy_idagc.intent import DiagonalGaussian, HumanIntentEncoder
+from lerobot_policy_idagc.mode_gating import gated_intent_input
+from lerobot_policy_idagc.trunk import CausalTransformer
+
+
+@pytest.fixture(autouse=True)
+def _seed():
+    torch.manual_seed(0)
+
+
+def test_film_changes_view_features_when_the_text_changes():
+    encoder = FiLMResNetEncoder(out_dim=16, cond_dim=8, num_keypoints=4, image_resize=32).eval()
+    images = torch.rand(2, 3, 64, 64)
+    text_a, text_b = torch.randn(1, 8).expand(2, 8), torch.randn(1, 8).expand(2, 8)
+    with torch.no_grad():
+        a, a_again, b = encoder(images, text_a), encoder(images, text_a), encoder(images, text_b)
+    assert a.shape == (2, 16)
+    assert torch.equal(a, a_again)
+    assert (a - b).abs().max() > 1e-4
+
+
+def test_trunk_mask_keeps_earlier_outputs_blind_to_later_tokens():
+    trunk = CausalTransformer(dim=16, heads=2, layers=2, dim_feedforward=32, dropout=0.0, max_tokens=8).eval()
+    tokens = torch.randn(3, 8, 16)
+    perturbed = tokens.clone()
+    perturbed[:, 5] += torch.randn(3, 16)  # not a constant shift: LayerNorm would erase that
+    with torch.no_grad():
+        out, out_perturbed = trunk(tokens), trunk(perturbed)
+    torch.testing.assert_close(out[:, :5], out_perturbed[:, :5], rtol=0, atol=1e-6)
+    assert (out[:, 5:] - out_perturbed[:, 5:]).abs().amax(dim=(0, 2)).min() > 1e-4
+
+
+def test_causal_force_convolution_ignores_nothing_before_and_nothing_after():
+    encoder = CausalConvEncoder(6, 8, num_layers=3).eval()
+    window = torch.randn(2, 50, 6)
+    later = window.clone()
+    later[:, 30:] += 1.0
+    with torch.no_grad():
+        early_a = encoder.net(window.transpose(1, 2))[..., :30]
+        early_b = encoder.net(later.transpose(1, 2))[..., :30]
+        newest_a, newest_b = encoder(window), encoder(later)
+    torch.testing.assert_close(early_a, early_b, rtol=0, atol=0)
+    assert (newest_a - newest_b).abs().max() > 1e-4
+
+
+def test_force_encoder_spectrogram_branch_reads_the_window():
+    encoder = ForceEncoder(out_dim=16, use_causal_conv=True, use_spectrogram=True, conv_channels=8, conv_layers=2,
+                           n_fft=16, hop=4).eval()
+    window = torch.randn(2, 50, 6)
+    spectrogram = encoder.spectral.spectrogram(window)
+    assert spectrogram.shape == (2, 6, 9, 13)  # 6 axes, n_fft/2 + 1 bins, 1 + 50/4 frames
+    with torch.no_grad():
+        assert encoder(window).shape == (2, 16)
+        only_spectral = encoder.spectral(window)
+        only_spectral_scaled = encoder.spectral(window * 3)
+    assert (only_spectral - only_spectral_scaled).abs().max() > 1e-4
+
+
+def test_kl_is_non_negative_and_zero_only_for_identical_gaussians():
+    q = DiagonalGaussian(torch.randn(64, 8), torch.randn(64, 8))
+    p = DiagonalGaussian(torch.randn(64, 8), torch.randn(64, 8))
+    kl = q.kl_to(p)
+    assert kl.shape == (64,)
+    assert (kl >= 0).all() and (kl > 1e-3).all()
+    torch.testing.assert_close(q.kl_to(q), torch.zeros(64), rtol=0, atol=1e-5)
+    # closed form against torch.distributions
+    ref = torch.distributions.kl_divergence(
+        torch.distributions.Normal(q.mean, (0.5 * q.log_var).exp()),
+        torch.distributions.Normal(p.mean, (0.5 * p.log_var).exp()),
+    ).sum(-1)
+    torch.testing.assert_close(kl, ref, rtol=1e-4, atol=1e-4)
+
+
+def _tiny_hie() -> HumanIntentEncoder:
+    return HumanIntentEncoder(input_dim=12, output_dim=6, obs_window=50, future_window=100, dim=16, heads=2,
+                              dim_feedforward=32, past_layers=1, future_layers=1, decoder_layers=1, latent_dim=4,
+                              dropout=0.0)
+
+
+def test_hie_uses_the_posterior_in_training_and_the_prior_at_inference():
+    hie = _tiny_hie()
+    past, future = torch.randn(3, 50, 12), torch.randn(3, 100, 6)
+    mask = torch.ones(3, 100)
+    other_future = future + 2.0
+
+    hie.train()
+    out = hie(past, future, mask)
+    assert out.prior.mean.shape == out.posterior.mean.shape == (3, 4)
+    assert out.future.shape == (3, 100, 6)
+    torch.manual_seed(1)
+    z_a = hie(past, future, mask).z
+    torch.manual_seed(1)
+    z_b = hie(past, other_future, mask).z
+    assert (z_a - z_b).abs().max() > 1e-4, "training Z must depend on the future (posterior)"
+
+    hie.eval()
+    with torch.no_grad():
+        eval_a = hie(past, future, mask, sample=False)
+        eval_b = hie(past, other_future, mask, sample=False)
+    torch.testing.assert_close(eval_a.z, eval_a.prior.mean)
+    torch.testing.assert_close(eval_a.z, eval_b.z)
+    torch.testing.assert_close(eval_a.future, eval_b.future)
+
+
+def test_hie_posterior_ignores_padded_future_steps():
+    hie = _tiny_hie().eval()
+    past, future = torch.randn(2, 50, 12), torch.randn(2, 100, 6)
+    mask = torch.ones(2, 100)
+    mask[:, 60:] = 0
+    changed = future.clone()
+    changed[:, 60:] += 5.0
+    features, _ = hie.encode_past(past)
+    with torch.no_grad():
+        a = hie.encode_future(future, mask, features)
+        b = hie.encode_future(changed, mask, features)
+    torch.testing.assert_close(a.mean, b.mean, rtol=0, atol=1e-5)
+
+
+def _offline_ensemble(chunks: list[torch.Tensor], coeff: float) -> list[torch.Tensor]:
+    """Reference: for each step, the weighted average of every chunk's prediction for it, oldest weighted exp(0)."""
+    k = chunks[0].shape[1]
+    actions = []
+    for t in range(len(chunks)):
+        sources = list(range(max(0, t - k + 1), t + 1))
+        weights = [math.exp(-coeff * i) for i in range(len(sources))]
+        total = sum(w * chunks[s][:, t - s] for w, s in zip(weights, sources, strict=True))
+        actions.append(total / sum(weights))
+    return actions
+
+
+@pytest.mark.parametrize("coeff", [0.01, 0.5, -0.2])
+def test_ensembler_online_equals_offline_weighted_average(coeff):
+    chunks = [torch.randn(2, 5, 3, dtype=torch.float64) for _ in range(12)]
+    ensembler = TemporalEnsembler(coeff, chunk_size=5)
+    online = [ensembler.update(c) for c in chunks]
+    for got, want in zip(online, _offline_ensemble(chunks, coeff), strict=True):
+        torch.testing.assert_close(got, want, rtol=1e-12, atol=1e-12)
+    ensembler.reset()
+    torch.testing.assert_close(ensembler.update(chunks[3]), chunks[3][:, 0])
+
+
+def test_mode_gating_picks_force_in_physical_and_the_hand_otherwise():
+    motion, human, force = torch.randn(3, 50, 6), torch.randn(3, 50, 6), torch.randn(3, 50, 6)
+    mode = torch.tensor([MODE_PHYSICAL, MODE_REMOTE, MODE_AUTONOMOUS])
+    x = gated_intent_input(mode, motion, human, force)
+    assert x.shape == (3, 50, 12)
+    torch.testing.assert_close(x[0], torch.cat([motion[0], force[0]], -1))
+    torch.testing.assert_close(x[1], torch.cat([human[1], torch.zeros(50, 6)], -1))
+    torch.testing.assert_close(x[2], torch.cat([human[2], torch.zeros(50, 6)], -1))
+    # without a hand track the remote input falls back to the EE motion; without force the slot stays zero
+    x = gated_intent_input(mode, motion, None, None)
+    torch.testing.assert_close(x[1, :, :6], motion[1])
+    assert not x[:, :, 6:].any()

@@ -1,0 +1,153 @@
+"""IDAGCPolicy end to end in-process: learning, save/load, inference modes, missing modalities."""
+
+import logging
+
+import pytest
+import torch
+from lerobot.policies.factory import make_pre_post_processors
+
+from lerobot_policy_idagc import IDAGCPolicy
+
+
+def _observation(batch: dict, n: int = 2) -> dict:
+    """What an env step gives the preprocessor: observations and the task, no labels, no action."""
+    obs = {k: v[:n] for k, v in batch.items() if k.startswith("observation.")}
+    obs["task"] = batch["task"][:n]
+    return obs
+
+
+def test_tiny_idagc_overfits_a_tiny_dataset(synthetic_dataset_root, build_tiny_policy, load_training_batch):
+    torch.manual_seed(0)
+    policy, pre, _, _ = build_tiny_policy(synthetic_dataset_root, kl_free_bits=0.0)
+    batch = pre(load_training_batch(synthetic_dataset_root, policy.config)[0])
+    optimizer = torch.optim.AdamW(policy.get_optim_params(), lr=2e-3)
+    policy.train()
+    history = []
+    for _ in range(150):
+        loss, info = policy.forward(batch)
+        optimizer.zero_grad()
+        loss.backward()
+        optimizer.step()
+        history.append(info)
+    first, last = history[0], history[-1]
+    assert {"bc", "kl", "recon", "mode_ce", "mode_acc", "loss"} <= set(last)
+    assert last["loss"] < first["loss"] / 10, (first, last)
+    assert last["bc"] < first["bc"] / 10 and last["recon"] < first["recon"] / 10
+    assert last["mode_acc"] == 1.0
+
+
+def test_save_then_load_gives_bit_identical_actions(synthetic_dataset_root, build_tiny_policy,
+                                                    load_training_batch, tmp_path):
+    torch.manual_seed(0)
+    policy, pre, post, _ = build_tiny_policy(synthetic_dataset_root)
+    raw, _ = load_training_batch(synthetic_dataset_root, policy.config)
+    optimizer = torch.optim.AdamW(policy.get_optim_params(), lr=1e-3)
+    for _ in range(3):  # move the weights away from their init
+        loss, _ = policy.forward(pre(dict(raw)))
+        optimizer.zero_grad()
+        loss.backward()
+        optimizer.step()
+    for part in (policy, pre, post):
+        part.save_pretrained(tmp_path)
+
+    loaded = IDAGCPolicy.from_pretrained(tmp_path)
+    loaded_pre, loaded_post = make_pre_post_processors(loaded.config, pretrained_path=str(tmp_path))
+    torch.testing.assert_close(loaded.future_std, policy.future_std, rtol=0, atol=0)
+    policy.reset()
+    loaded.reset()
+    for _ in range(4):  # several ensembled steps
+        obs = _observation(raw)
+        want = post(policy.select_action(pre(dict(obs))))
+        got = loaded_post(loaded.select_action(loaded_pre(dict(obs))))
+        assert torch.equal(want, got)
+    assert want.shape == (2, 7)
+
+
+def test_plain_chunk_execution_queues_n_action_steps(synthetic_dataset_root, build_tiny_policy,
+                                                     load_training_batch):
+    policy, pre, _, _ = build_tiny_policy(synthetic_dataset_root, temporal_ensemble_coeff=None, n_action_steps=4)
+    raw, _ = load_training_batch(synthetic_dataset_root, policy.config)
+    obs = pre(_observation(raw))
+    chunk = policy.predict_action_chunk(obs)
+    assert chunk.shape == (2, 10, 7)
+    policy.reset()
+    executed = torch.stack([policy.select_action(obs) for _ in range(4)], dim=1)
+    torch.testing.assert_close(executed, chunk[:, :4])
+    assert len(policy._action_queue) == 0
+    policy.reset()
+    policy.select_action(obs)
+    assert len(policy._action_queue) == 3
+
+
+def test_predict_intent_samples_futures_in_dataset_units(synthetic_dataset_root, build_tiny_policy,
+                                                         load_training_batch):
+    torch.manual_seed(0)
+    policy, pre, _, meta = build_tiny_policy(synthetic_dataset_root)
+    raw, _ = load_training_batch(synthetic_dataset_root, policy.config)
+    futures = policy.predict_intent(pre(_observation(raw, 3)), n_samples=5)
+    assert futures.shape == (3, 5, 100, 6)
+    assert (futures[:, 0] - futures[:, 1]).abs().max() > 0, "samples from the prior must differ"
+    # untrained, the decoder outputs O(1) normalized values: in metres they sit near the label's mean
+    mean = torch.as_tensor(meta.stats["intent.future"]["mean"]).float()
+    std = torch.as_tensor(meta.stats["intent.future"]["std"]).float()
+    assert ((futures.mean(dim=(0, 1, 2)) - mean).abs() < 5 * std).all()
+    with pytest.raises(ValueError, match="n_samples"):
+        policy.predict_intent(pre(_observation(raw)), n_samples=0)
+
+
+def test_inference_gates_the_intent_input_with_the_predicted_mode(synthetic_dataset_root, build_tiny_policy,
+                                                                  load_training_batch):
+    policy, pre, _, _ = build_tiny_policy(synthetic_dataset_root)
+    raw, _ = load_training_batch(synthetic_dataset_root, policy.config)
+    obs = pre(_observation(raw))
+    network = policy.network.eval()
+    with torch.no_grad():
+        for mode in (1, 2):
+            network.mode_head.mlp[-1].bias.copy_(torch.nn.functional.one_hot(torch.tensor(mode), 3) * 1e3)
+            out = network(obs, sample_z=False)
+            forced = network(obs, mode_override=torch.full((2,), mode), sample_z=False)
+            assert (out.gating_mode == mode).all()
+            torch.testing.assert_close(out.actions, forced.actions, rtol=0, atol=0)
+        remote = network(obs, mode_override=torch.full((2,), 1), sample_z=False)
+    assert (remote.intent.z - out.intent.z).abs().max() > 1e-5, "physical and remote inputs must differ"
+
+
+def test_training_gates_with_the_mode_label(synthetic_dataset_root, build_tiny_policy, load_training_batch):
+    policy, pre, _, _ = build_tiny_policy(synthetic_dataset_root, dropout=0.0)
+    batch = pre(load_training_batch(synthetic_dataset_root, policy.config)[0])
+    seen = []
+    policy.network.intent.register_forward_pre_hook(lambda _m, args: seen.append(args[0].clone()))
+    with torch.no_grad():
+        policy.network.mode_head.mlp[-1].bias.copy_(torch.tensor([0.0, 0.0, 1e3]))  # the head says physical
+    policy.forward(batch)
+    physical = batch["intent.mode"] == 2
+    assert physical.any() and (~physical).any()
+    assert not seen[0][~physical][..., 6:].any(), "remote samples must get no force, whatever the head says"
+    assert seen[0][physical][..., 6:].abs().sum() > 0
+
+
+def test_missing_required_feature_is_an_error_naming_it(reduced_dataset_root, build_tiny_policy):
+    with pytest.raises(ValueError, match="observation.force"):
+        build_tiny_policy(reduced_dataset_root)
+    with pytest.raises(ValueError, match="observation.human"):
+        build_tiny_policy(reduced_dataset_root, use_force=False)
+
+
+@pytest.mark.parametrize("switches", [
+    dict(use_force=False, use_human_track=False),  # one camera, no force, no hand track, no labels
+    dict(use_force=False, use_intent=False, use_mode_head=False),  # LIBERO-like: vision, language, state
+])
+def test_missing_modalities_train_and_act_by_configuration(reduced_dataset_root, build_tiny_policy,
+                                                           load_training_batch, switches, caplog):
+    policy, pre, post, _ = build_tiny_policy(reduced_dataset_root, **switches)
+    raw, _ = load_training_batch(reduced_dataset_root, policy.config)
+    assert policy.config.camera_keys == ["observation.images.front"]
+    with caplog.at_level(logging.WARNING):
+        for _ in range(2):
+            loss, info = policy.forward(pre(dict(raw)))
+            loss.backward()
+    assert set(info) == {"bc", "loss"}
+    if policy.config.use_intent:
+        assert sum("intent (KL, recon) loss is off" in r.message for r in caplog.records) == 1
+    action = post(policy.select_action(pre(_observation(raw))))
+    assert action.shape == (2, 7) and torch.isfinite(action).all()

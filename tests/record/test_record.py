@@ -1,0 +1,198 @@
+"""ur5hrc-record and ur5hrc-annotate on the real simulator and expert, read back with LeRobot's loader."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+from lerobot.datasets.dataset_tools import remove_feature
+from lerobot.datasets.lerobot_dataset import LeRobotDataset
+
+from lerobot_env_ur5hrc.recording import record as record_module
+from lerobot_env_ur5hrc.recording.annotate import main as annotate_main
+from lerobot_env_ur5hrc.recording.features import dataset_features
+from lerobot_env_ur5hrc.recording.manifest import RecordingManifest
+from lerobot_env_ur5hrc.recording.rollout import run_episode
+from lerobot_env_ur5hrc.recording.simulators import SimulatorPool
+
+BIN = Path(sys.executable).parent
+STRIDE = 10  # 100 Hz samples per 10 Hz frame
+
+
+def episode_columns(dataset: LeRobotDataset, *keys: str) -> list[dict]:
+    table = dataset.hf_dataset.select_columns(["episode_index", *keys]).with_format("numpy")
+    episode_index = np.asarray(table["episode_index"])
+    columns = {key: np.asarray(table[key]) for key in keys}
+    return [{key: values[episode_index == e] for key, values in columns.items()} for e in np.unique(episode_index)]
+
+
+@pytest.fixture(scope="module")
+def dataset(recorded_dataset):
+    repo_id, root = recorded_dataset
+    return LeRobotDataset(repo_id, root=root)
+
+
+@pytest.fixture(scope="module")
+def manifest(recorded_dataset):
+    return RecordingManifest.read(recorded_dataset[1])
+
+
+def test_every_feature_loads_with_its_declared_shape_and_dtype(dataset, manifest):
+    declared = dataset_features(manifest.t_obs, manifest.image_size, manifest.video)
+    assert dataset.num_episodes == len(manifest.episodes) == 4
+    first_frames = np.flatnonzero(np.asarray(dataset.hf_dataset["frame_index"]) == 0)
+    for index in first_frames:
+        item = dataset[int(index)]
+        for key, ft in declared.items():
+            if ft["dtype"] in ("image", "video"):
+                height, width, channels = ft["shape"]
+                assert item[key].shape == (channels, height, width) and item[key].dtype == torch.float32, key
+            elif ft["shape"] == (1,):
+                assert item[key].shape == () and item[key].dtype == getattr(torch, ft["dtype"]), key
+            else:
+                assert item[key].shape == ft["shape"] and item[key].dtype == getattr(torch, ft["dtype"]), key
+        assert isinstance(item["task"], str) and item["task"]
+
+
+def test_windows_come_from_the_simulator_with_its_own_length(dataset, manifest):
+    env, _ = SimulatorPool(image_size=32).get(manifest.tasks[0], "nominal")
+    assert manifest.t_obs == env.observation_space["human"].shape[0]
+    assert dataset.meta.features["observation.human"]["info"]["rate_hz"] == manifest.sensor_rate_hz == 100
+    assert dataset.meta.fps == manifest.fps == 10
+    env.close()
+
+
+def test_stats_exist_for_the_windows_and_the_labels(dataset):
+    # LeRobot's normalizer silently passes keys without stats through: they must be there.
+    for key in ("observation.force", "observation.motion", "observation.human", "intent.future"):
+        stats = dataset.meta.stats[key]
+        assert {"mean", "std", "min", "max"} <= set(stats), key
+        assert np.asarray(stats["mean"]).shape == (6,) and np.isfinite(np.asarray(stats["mean"])).all(), key
+
+
+def test_future_label_equals_the_later_windows(dataset, manifest):
+    for episode in episode_columns(dataset, "observation.human", "intent.future", "intent.future_mask"):
+        windows, future, mask = episode["observation.human"], episode["intent.future"], episode["intent.future_mask"]
+        num_frames, t_obs = len(windows), windows.shape[1]
+        for t in range(num_frames):
+            for k in range(1, manifest.t_fut + 1):
+                later = t + -(-k // STRIDE)
+                if later < num_frames:
+                    np.testing.assert_array_equal(future[t, k - 1], windows[later, t_obs - 1 - (STRIDE * later - STRIDE * t - k)])
+                assert mask[t, k - 1] == (later < num_frames)
+
+
+def test_mode_and_actions_match_a_replay_in_the_env(dataset, manifest):
+    simulators = SimulatorPool(image_size=manifest.image_size)
+    recorded = episode_columns(dataset, "intent.mode", "action")
+    first_of_each_task = {episode.task: episode for episode in reversed(manifest.episodes)}.values()
+    for record in first_of_each_task:
+        replay = run_episode(*simulators.get(record.task, record.human_profile), seed=record.seed)
+        modes = np.array([frame["intent.mode"][0] for frame in replay.frames])
+        np.testing.assert_array_equal(recorded[record.episode_index]["intent.mode"], modes)
+        np.testing.assert_allclose(
+            recorded[record.episode_index]["action"], np.stack([frame["action"] for frame in replay.frames]), atol=1e-6
+        )
+    simulators.close()
+
+
+def test_both_collaboration_modes_are_recorded(dataset, manifest):
+    modes = set(np.asarray(dataset.hf_dataset["intent.mode"]).tolist())
+    assert {1, 2} <= modes, modes
+    assert {episode.task for episode in manifest.episodes} == set(manifest.tasks)
+
+
+def test_card_and_side_file_document_the_recording(recorded_dataset, manifest):
+    card = (Path(recorded_dataset[1]) / "README.md").read_text()
+    assert f"T_obs = {manifest.t_obs}" in card and f"T_fut = {manifest.t_fut}" in card
+    for task in manifest.tasks:
+        assert task in card
+    for episode in manifest.episodes:
+        assert episode.human_profile in card
+    info = json.loads((Path(recorded_dataset[1]) / "meta" / "info.json").read_text())
+    assert info["features"]["intent.future"]["info"]["length"] == manifest.t_fut
+
+
+def _config(root: Path, **overrides) -> record_module.RecordConfig:
+    settings = dict(tasks=["RemoteHandover-v0"], episodes=3, root=root, repo_id="local/crash", image_size=32)
+    return record_module.RecordConfig(**{**settings, **overrides})
+
+
+def _failing_after(monkeypatch, episodes: int, error: BaseException) -> None:
+    real_run_episode = record_module.run_episode
+    calls = []
+
+    def run_then_fail(*args, **kwargs):
+        calls.append(1)
+        if len(calls) > episodes:
+            raise error
+        return real_run_episode(*args, **kwargs)
+
+    monkeypatch.setattr(record_module, "run_episode", run_then_fail)
+
+
+def test_an_exception_after_one_episode_leaves_a_loadable_video_dataset_that_resumes(tmp_path, monkeypatch):
+    root = tmp_path / "crash"
+    _failing_after(monkeypatch, 1, RuntimeError("simulator died"))
+    with pytest.raises(RuntimeError, match="simulator died"):
+        record_module.record(_config(root, keep_failed=True))
+    survived = LeRobotDataset("local/crash", root=root)
+    assert survived.num_episodes == 1 and survived[len(survived) - 1]["observation.images.front"].shape == (3, 32, 32)
+
+    assert record_module.main(["--task", "RemoteHandover-v0", "--episodes", "1", "--root", str(root), "--repo-id", "x/y"]) == 2
+    assert record_module.main(["--task", "RemoteHandover-v0", "--episodes", "1", "--root", str(root), "--repo-id",
+                               "local/crash", "--image-size", "32", "--no-video", "--resume"]) == 2  # other features
+
+    monkeypatch.undo()
+    record_module.record(_config(root, episodes=1, resume=True, keep_failed=True))
+    resumed = LeRobotDataset("local/crash", root=root)
+    assert resumed.num_episodes == 2
+    seeds = [episode.seed for episode in RecordingManifest.read(root).episodes]
+    assert len(set(seeds)) == 2  # the resumed recording continues the seed sequence
+
+
+def test_ctrl_c_stops_the_cli_with_every_finished_episode_saved(tmp_path, monkeypatch):
+    root = tmp_path / "interrupted"
+    _failing_after(monkeypatch, 1, KeyboardInterrupt())
+    argv = ["--task", "RemoteHandover-v0", "--episodes", "3", "--root", str(root), "--repo-id", "local/interrupted",
+            "--image-size", "32", "--no-video", "--keep-failed"]
+    assert record_module.main(argv) == 130
+    assert LeRobotDataset("local/interrupted", root=root).num_episodes == 1
+
+
+def test_annotate_cli_recomputes_the_recorders_labels(recorded_dataset, dataset, tmp_path, capsys):
+    unlabelled = tmp_path / "unlabelled"
+    remove_feature(dataset, ["intent.future", "intent.future_mask", "intent.mode"], output_dir=unlabelled,
+                   repo_id="local/unlabelled")
+    arguments = ["--root", str(unlabelled), "--repo-id", "local/unlabelled"]
+    assert annotate_main(arguments) == 2  # no intent.mode and no --mode
+    assert "pass --mode" in capsys.readouterr().err
+
+    subprocess.run([str(BIN / "ur5hrc-annotate"), *arguments, "--mode", "2"], check=True, capture_output=True)
+    annotated = LeRobotDataset("local/unlabelled", root=unlabelled)
+    for original, recomputed in zip(episode_columns(dataset, "intent.future", "intent.future_mask"),
+                                    episode_columns(annotated, "intent.future", "intent.future_mask"), strict=True):
+        np.testing.assert_array_equal(original["intent.future"], recomputed["intent.future"])
+        np.testing.assert_array_equal(original["intent.future_mask"], recomputed["intent.future_mask"])
+    assert set(np.asarray(annotated.hf_dataset["intent.mode"]).tolist()) == {2}
+    assert "intent.future" in annotated.meta.stats and "observation.force" in annotated.meta.stats
+
+
+def test_lerobot_trains_its_own_act_policy_on_a_recording(recorded_dataset, tmp_path):
+    repo_id, root = recorded_dataset
+    output_dir = tmp_path / "act"
+    subprocess.run(
+        [
+            str(BIN / "lerobot-train"), "--policy.type=act", f"--dataset.repo_id={repo_id}", f"--dataset.root={root}",
+            "--policy.pretrained_backbone_weights=null", "--policy.push_to_hub=false", "--policy.device=cpu",
+            "--policy.chunk_size=10", "--policy.n_action_steps=10", "--policy.dim_model=64", "--policy.dim_feedforward=128",
+            "--num_workers=0", "--batch_size=2", "--steps=3", "--save_freq=3", "--log_freq=1",
+            f"--output_dir={output_dir}",
+        ],
+        check=True,
+        capture_output=True,
+    )
+    assert (output_dir / "checkpoints" / "last" / "pretrained_model" / "model.safetensors").is_file()
