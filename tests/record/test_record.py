@@ -96,7 +96,16 @@ def test_mode_and_actions_match_a_replay_in_the_env(dataset, manifest):
         np.testing.assert_allclose(
             recorded[record.episode_index]["action"], np.stack([frame["action"] for frame in replay.frames]), atol=1e-6
         )
+        assert record.intent_change_frames == replay.intent_change_frames
     simulators.close()
+
+
+def test_intent_changes_of_the_physical_task_are_in_the_side_file(manifest):
+    # The pHRI human always notices the obstacle at least once, so each of its episodes has a change.
+    phri = [episode for episode in manifest.episodes if episode.task.startswith("PHRIObstacle")]
+    assert phri and all(episode.intent_change_frames for episode in phri)
+    for episode in manifest.episodes:
+        assert all(0 < frame <= episode.frames for frame in episode.intent_change_frames)
 
 
 def test_both_collaboration_modes_are_recorded(dataset, manifest):

@@ -33,6 +33,7 @@ class EpisodeRecord:
     success: bool
     frames: int
     modes: list[int]
+    intent_change_frames: list[int] = field(default_factory=list)
 
 
 @dataclass

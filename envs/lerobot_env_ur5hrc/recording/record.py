@@ -163,6 +163,7 @@ def _keep_episode(dataset, manifest: RecordingManifest, episode: Episode, task: 
                 success=episode.success,
                 frames=len(episode.frames),
                 modes=episode.modes,
+                intent_change_frames=episode.intent_change_frames,
             )
         )
         manifest.next_attempt += 1

@@ -17,6 +17,8 @@ class Episode:
     instruction: str
     frames: list[dict] = field(default_factory=list)
     success: bool = False
+    # Frames whose window first holds samples after a change of the human's intent (privileged, sim only).
+    intent_change_frames: list[int] = field(default_factory=list)
 
     @property
     def modes(self) -> list[int]:
@@ -62,6 +64,8 @@ def run_episode(env: gym.Env, expert, seed: int) -> Episode:
         action = np.asarray(expert(observation), dtype=np.float32)
         episode.frames.append(dataset_frame(observation, info, action))
         observation, _, terminated, truncated, info = env.step(action)
+        if info.get("intent_changed"):
+            episode.intent_change_frames.append(len(episode.frames))
         done = terminated or truncated
     episode.success = bool(info["is_success"])
     return episode
