@@ -50,3 +50,22 @@ def test_episode_split_keeps_episodes_whole():
     np.testing.assert_array_equal(test, episode_split(ep, 0.2, seed=3))
     with pytest.raises(ValueError, match="2 episodes"):
         episode_split(np.zeros(5, int))
+
+
+def test_intent_set_of_a_real_recording(recorded_dataset):
+    from lerobot_policy_idagc.report.intent_data import load_intent_set, split
+
+    _, root = recorded_dataset
+    data = load_intent_set(root)
+    assert data.X.shape[1:] == (50, 12) and data.Y.shape[1:] == (100, 6)
+    physical = data.mode == 2
+    # In physical interaction X carries the EE track and the force; elsewhere the hand track and zeros.
+    assert np.abs(data.X[physical, :, 6:]).sum() > 0 and not data.X[~physical, :, 6:].any()
+    assert set(data.profile) - {""}, "profiles come from the side file"
+    assert data.after_change.any() and not data.after_change.all()
+    train, test = split(data, 0.25, seed=0)
+    assert len(train) + len(test) == len(data)
+    assert not set(train.episode) & set(test.episode)
+    some_profile = sorted(set(data.profile))[0]
+    train, test = split(data, 0.25, seed=0, held_out_profile=some_profile)
+    assert some_profile not in set(train.profile) and some_profile in set(test.profile)
