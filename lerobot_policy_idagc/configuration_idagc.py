@@ -87,6 +87,8 @@ class IDAGCConfig(PreTrainedConfig):
     force_conv_layers: int = 4  # dilations 1, 2, 4, ... cover 1 + 2 * (2^layers - 1) samples
     spectrogram_n_fft: int = 16
     spectrogram_hop: int = 4
+    # ResNet-18 stages run on the spectrogram (4 = all; a 9 x 13 spectrogram is 2 x 2 after stage 2).
+    spectrogram_resnet_stages: int = 2
 
     # Trunk: GPT-style Transformer decoder over [task, views, state, force, Z, action token].
     dim_model: int = 256

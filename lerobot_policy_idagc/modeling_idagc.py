@@ -113,13 +113,13 @@ class IDAGCPolicy(PreTrainedPolicy):
         info["loss"] = per_sample.mean().item()
         return loss, info
 
-    @torch.no_grad()
+    @torch.inference_mode()
     def predict_action_chunk(self, batch: dict[str, Tensor], **kwargs) -> Tensor:
         """(B, chunk, A), normalized; Z is the prior's mean and the mode head gates the HIE."""
         self.eval()
         return self.network(batch, sample_z=False).actions
 
-    @torch.no_grad()
+    @torch.inference_mode()
     def select_action(self, batch: dict[str, Tensor], **kwargs) -> Tensor:
         """(B, A): the ensembled action (a model call every step), or the next queued one of a plain chunk."""
         self.eval()

@@ -50,7 +50,7 @@ class IDAGCNetwork(nn.Module):
                       if config.use_state else None)
         self.force = (ForceEncoder(d, config.force_causal_conv, config.force_spectrogram, config.force_conv_channels,
                                    config.force_conv_layers, config.spectrogram_n_fft, config.spectrogram_hop,
-                                   config.vision_norm_groups)
+                                   config.spectrogram_resnet_stages, config.vision_norm_groups)
                       if config.use_force else None)
         num_obs_tokens = int(config.use_language) + len(config.camera_keys) + int(config.use_state) + int(config.use_force)
         self.mode_head = ModeHead(d, num_obs_tokens, config.head_hidden_dim, NUM_MODES) if config.use_mode_head else None

@@ -1,9 +1,11 @@
 """The intent input X of a dataset frame, as the IDAGC paper defines it.
 
-In physical interaction (mode 2) the human moves the end effector, so X is the
-EE's own track with the interaction force: [x, xdot, f_h]. Otherwise the
-human is tracked remotely: X = [x_hand, xdot_hand] (force channels zero, so
-every sample has the same width).
+X = [x, xdot, f_h] in physical interaction (mode 2) and [x, xdot] otherwise
+(force channels zero, so every sample has the same width). x is the human
+track (`observation.human`), the same signal the `intent.future` label
+continues: in physical interaction the hand holds the EE handle, so that track
+is the handle's motion (the EE's `observation.motion` sits a fixed tool offset
+away from it and would only make every predictor learn that offset).
 """
 
 import numpy as np
@@ -11,9 +13,8 @@ import numpy as np
 MODE_PHYSICAL = 2
 
 
-def intent_windows(motion, human, force, mode) -> np.ndarray:
-    """(N, T_obs, 6) x3 windows and (N,) modes -> X (N, T_obs, 12)."""
-    motion, human, force = (np.asarray(a, np.float32) for a in (motion, human, force))
+def intent_windows(human, force, mode) -> np.ndarray:
+    """(N, T_obs, 6) human and force windows and (N,) modes -> X (N, T_obs, 12)."""
+    human, force = np.asarray(human, np.float32), np.asarray(force, np.float32)
     physical = (np.asarray(mode).reshape(-1) == MODE_PHYSICAL)[:, None, None]
-    track = np.where(physical, motion, human)
-    return np.concatenate([track, np.where(physical, force, 0.0)], axis=-1).astype(np.float32)
+    return np.concatenate([human, np.where(physical, force, 0.0)], axis=-1).astype(np.float32)

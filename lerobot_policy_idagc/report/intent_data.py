@@ -21,7 +21,7 @@ from .frame_table import episode_split, load_columns
 MANIFEST = Path("meta/ur5hrc_recording.json")
 FPS = 10
 AFTER_CHANGE_S = 1.0
-KEYS = ["observation.motion", "observation.human", "observation.force", "intent.future", "intent.future_mask",
+KEYS = ["observation.human", "observation.force", "intent.future", "intent.future_mask",
         "intent.mode", "episode_index", "frame_index"]
 
 
@@ -63,8 +63,7 @@ def load_intent_set(root: str | Path) -> IntentSet:
         for change in facts.get(int(e), {}).get("intent_change_frames", []):
             after_change |= rows & (frame >= change) & (frame < change + window)
     return IntentSet(
-        X=intent_windows(cols["observation.motion"], cols["observation.human"], cols["observation.force"],
-                         cols["intent.mode"]),
+        X=intent_windows(cols["observation.human"], cols["observation.force"], cols["intent.mode"]),
         Y=cols["intent.future"].astype(np.float32),
         mask=cols["intent.future_mask"].astype(np.float32),
         mode=cols["intent.mode"].astype(np.int64),

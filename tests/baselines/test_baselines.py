@@ -57,8 +57,8 @@ def test_bayesian_samples_differ_and_predict_before_fit_fails():
 
 
 def test_intent_windows_select_by_mode():
-    motion, human, force = (np.full((2, 4, 6), v, np.float32) for v in (1.0, 2.0, 3.0))
-    X = intent_windows(motion, human, force, np.array([2, 1]))
+    human, force = (np.full((2, 4, 6), v, np.float32) for v in (2.0, 3.0))
+    X = intent_windows(human, force, np.array([2, 1]))
     assert X.shape == (2, 4, 12)
-    assert (X[0, :, :6] == 1).all() and (X[0, :, 6:] == 3).all()
+    assert (X[0, :, :6] == 2).all() and (X[0, :, 6:] == 3).all()
     assert (X[1, :, :6] == 2).all() and (X[1, :, 6:] == 0).all()

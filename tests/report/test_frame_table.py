@@ -59,7 +59,7 @@ def test_intent_set_of_a_real_recording(recorded_dataset):
     data = load_intent_set(root)
     assert data.X.shape[1:] == (50, 12) and data.Y.shape[1:] == (100, 6)
     physical = data.mode == 2
-    # In physical interaction X carries the EE track and the force; elsewhere the hand track and zeros.
+    # X is the hand track everywhere, with the force in physical interaction only.
     assert np.abs(data.X[physical, :, 6:]).sum() > 0 and not data.X[~physical, :, 6:].any()
     assert set(data.profile) - {""}, "profiles come from the side file"
     assert data.after_change.any() and not data.after_change.all()
