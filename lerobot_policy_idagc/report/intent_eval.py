@@ -1,7 +1,9 @@
 """Table II in the simulator: every intent predictor on the same split, sliced the same ways.
 
 A predictor has `fit(X, Y, mask)` and `predict(X) -> (N, T_fut, 6)`, and may
-have `sample(X, k) -> (K, N, T_fut, 6)` (then minADE_K is reported). Slices:
+have `sample(X, k) -> (K, N, T_fut, 6)` (then minADE_K is reported). One that
+needs whole frames (the policy's HIE) has `predict_frames(IntentSet)` and
+`sample_frames(IntentSet, k)` instead. Slices:
 all test frames, the frames within 1 s after an intent change, each human
 profile; the caller runs it again with a held-out profile for generalisation.
 """
@@ -31,13 +33,20 @@ def evaluate(predictors: dict, train: IntentSet, test: IntentSet, progress: bool
     groups = slices(test)
     for name, predictor in tqdm(predictors.items(), desc="intent predictors", disable=not progress):
         predictor.fit(train.X, train.Y, train.mask)
-        pred = predictor.predict(test.X)
-        samples = predictor.sample(test.X, MIN_ADE_SAMPLES) if hasattr(predictor, "sample") else None
+        pred, samples = predict(predictor, test)
         for group, keep in groups.items():
             metrics = intent_metrics(pred[keep], test.Y[keep], RATE_HZ, test.mask[keep],
                                      None if samples is None else samples[:, keep])
             rows.append({"method": name, "slice": group, "frames": int(keep.sum()), **metrics})
     return rows
+
+
+def predict(predictor, data: IntentSet, n_samples: int = MIN_ADE_SAMPLES):
+    """(point prediction (N, T, 6), samples (K, N, T, 6) or None) of a fitted predictor."""
+    if hasattr(predictor, "predict_frames"):
+        return predictor.predict_frames(data), predictor.sample_frames(data, n_samples)
+    samples = predictor.sample(data.X, n_samples) if hasattr(predictor, "sample") else None
+    return predictor.predict(data.X), samples
 
 
 def ratio_to_best_baseline(rows: list[dict], method: str, metric: str = "e_avg_mm") -> dict[str, float]:

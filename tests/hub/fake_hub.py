@@ -99,9 +99,6 @@ class _HubRequestHandler(BaseHTTPRequestHandler):
     def do_DELETE(self):
         self._dispatch()
 
-    def do_PUT(self):
-        self._dispatch()
-
     # -- plumbing ------------------------------------------------------------------------
 
     def _dispatch(self) -> None:
@@ -116,6 +113,8 @@ class _HubRequestHandler(BaseHTTPRequestHandler):
                 headers["X-Error-Code"] = error.code
             if error.commit:
                 headers["X-Repo-Commit"] = error.commit
+            if error.retry_after is not None:
+                headers["Retry-After"] = str(error.retry_after)
             headers["X-Error-Message"] = error.message
             self._send_json(error.status, {"error": error.message}, headers)
         except Exception as error:  # a bug in the fixture must surface as a 500, not a hang
@@ -281,7 +280,8 @@ class _HubRequestHandler(BaseHTTPRequestHandler):
     def _commit(self, repo: Repo, branch: str, body: bytes) -> None:
         self._require_write_token()
         if self.hub.fail_commits:
-            raise HubError(500, "Internal Error - the fake hub was told to fail commits")
+            # Retry-After: 0 keeps the client's retries (5 for upload_folder) at ~1 s each.
+            raise HubError(500, "Internal Error - the fake hub was told to fail commits", retry_after=0)
         if self.query.get("create_pr"):
             raise HubError(400, "The fake hub does not support pull requests")
         header, additions, deletions = {}, {}, []

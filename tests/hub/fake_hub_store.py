@@ -24,12 +24,15 @@ INITIAL_GITATTRIBUTES = b"*.safetensors filter=lfs diff=lfs merge=lfs -text\n*.p
 class HubError(Exception):
     """An error the HTTP layer turns into a status code and the hub's `X-Error-Code` header."""
 
-    def __init__(self, status: int, message: str, code: str | None = None, commit: str | None = None):
+    def __init__(
+        self, status: int, message: str, code: str | None = None, commit: str | None = None, retry_after: int | None = None
+    ):
         super().__init__(message)
         self.status = status
         self.message = message
         self.code = code
         self.commit = commit  # sent as X-Repo-Commit on EntryNotFound, as the real hub does
+        self.retry_after = retry_after  # seconds, sent as Retry-After
 
 
 def git_blob_id(content: bytes) -> str:

@@ -1,5 +1,6 @@
-"""The real `lerobot-train` CLI with IDAGC against the fake hub: train from a hub dataset, push the
-policy, load it back with identical actions; and a push the hub refuses (500) after training."""
+"""The real CLIs against the fake hub: `ur5hrc-record --push-to-hub`, then `lerobot-train` with IDAGC
+training from that hub dataset and pushing the policy, loaded back with identical actions; and a
+policy push the hub refuses (500) after training."""
 
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ from pathlib import Path
 
 import pytest
 import torch
-from huggingface_hub import HfApi, snapshot_download
+from huggingface_hub import HfApi, hf_hub_download, snapshot_download
 
 BIN = Path(sys.executable).parent
 # tests/policy/conftest.py's TINY_CONFIG as flags (conftest modules cannot be imported across folders).
@@ -27,12 +28,12 @@ PUSHED_FILES = {
 }
 
 
-def _lerobot_train(hub, dataset_args: list[str], output_dir: Path, repo_id: str, steps: int):
+def _lerobot_train(hub, dataset_args: list[str], output_dir: Path, repo_id: str, steps: int, extra=()):
     args = [
         str(BIN / "lerobot-train"), "--policy.type=idagc", *dataset_args, f"--output_dir={output_dir}",
         "--policy.push_to_hub=true", f"--policy.repo_id={repo_id}", "--num_workers=0", "--batch_size=4",
         f"--steps={steps}", f"--save_freq={steps}", "--log_freq=5", "--wandb.enable=false",
-        *TINY_IDAGC_FLAGS,
+        *TINY_IDAGC_FLAGS, *extra,
     ]
     return subprocess.run(args, capture_output=True, text=True, timeout=400, env=hub.subprocess_env())
 
@@ -59,12 +60,16 @@ def _action_chunks(policy_path, batch: dict) -> torch.Tensor:
 
 
 @pytest.fixture
-def hub_dataset(hub, recorded_dataset):
-    """The team's recorded simulator dataset, pushed to the fake hub under its repo id."""
-    from lerobot.datasets.lerobot_dataset import LeRobotDataset
-
-    repo_id, root = recorded_dataset
-    LeRobotDataset(repo_id, root=root).push_to_hub()
+def hub_dataset(hub, tmp_path):
+    """Two simulator episodes recorded and pushed by the recorder CLI itself (`ur5hrc-record --push-to-hub`)."""
+    repo_id, root = "user/ur5hrc_hub", tmp_path / "recorded"
+    args = [
+        str(BIN / "ur5hrc-record"), "--task", "PHRIObstacle-v0", "RemoteHandover-v0", "--episodes=2",
+        f"--root={root}", f"--repo-id={repo_id}", "--human-profile=mixed", "--image-size=32", "--no-video",
+        "--push-to-hub",
+    ]
+    result = subprocess.run(args, capture_output=True, text=True, timeout=300, env=hub.subprocess_env())
+    assert result.returncode == 0, result.stderr[-4000:]
     return repo_id, root
 
 
@@ -72,19 +77,29 @@ def test_train_from_hub_dataset_push_policy_and_load_it_back_with_identical_acti
     repo_id, local_root = hub_dataset
     output_dir = tmp_path / "run"
 
-    result = _lerobot_train(hub, [f"--dataset.repo_id={repo_id}"], output_dir, "user/idagc_tiny", steps=4)
+    result = _lerobot_train(
+        hub, [f"--dataset.repo_id={repo_id}"], output_dir, "user/idagc_tiny", steps=4,
+        extra=["--save_checkpoint_to_hub=true"],
+    )
 
     assert result.returncode == 0, result.stderr[-4000:]
     # No --dataset.root: the data came from the hub into the (fresh) LeRobot cache.
     assert any(f"GET /api/datasets/{repo_id}/refs" in line for line in hub.server.request_log)
     assert any(line.startswith(f"GET /datasets/{repo_id}/resolve/") for line in hub.server.request_log)
-    pushed = set(HfApi().list_repo_files("user/idagc_tiny"))
+    api = HfApi()
+    pushed = set(api.list_repo_files("user/idagc_tiny"))
     assert PUSHED_FILES <= pushed, sorted(pushed)
+    # --save_checkpoint_to_hub: the step's checkpoint (with training state) under checkpoints/, tagged by step.
+    assert {"checkpoints/000004/pretrained_model/model.safetensors",
+            "checkpoints/000004/training_state/training_step.json"} <= pushed, sorted(pushed)
+    assert [t.name for t in api.list_repo_refs("user/idagc_tiny").tags] == ["000004"]
     local_model = output_dir / "checkpoints" / "last" / "pretrained_model"
     hub_copy = Path(snapshot_download("user/idagc_tiny", cache_dir=tmp_path / "cache"))
     assert (hub_copy / "model.safetensors").read_bytes() == (local_model / "model.safetensors").read_bytes()
     card = (hub_copy / "README.md").read_text()
     assert "idagc" in card and repo_id in card
+    dataset_card = Path(hf_hub_download(repo_id, "README.md", repo_type="dataset", cache_dir=tmp_path / "cache"))
+    assert "PHRIObstacle-v0" in dataset_card.read_text()  # the recorder's card went up with the data
 
     batch = _first_frames(repo_id, local_root, n=3)
     from_hub = _action_chunks("user/idagc_tiny", batch)

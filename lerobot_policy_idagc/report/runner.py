@@ -1,0 +1,49 @@
+"""Runs the report's stages as real CLI calls, logging each one, so every number has its command."""
+
+from __future__ import annotations
+
+import json
+import os
+import shlex
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+BIN = Path(sys.executable).parent
+
+
+class StageFailed(RuntimeError):
+    pass
+
+
+class Runner:
+    """Keeps OUT/commands.json: each command with its log file, exit code and duration."""
+
+    def __init__(self, out: Path):
+        self.out = out
+        self.logs = out / "logs"
+        self.logs.mkdir(parents=True, exist_ok=True)
+        self.ledger = out / "commands.json"
+        self.commands = json.loads(self.ledger.read_text()) if self.ledger.is_file() else []
+
+    def run(self, name: str, args: list[str]) -> None:
+        """Run `args` (first item a console script of this venv), output to OUT/logs/<name>.log."""
+        args = [str(BIN / args[0]) if (BIN / args[0]).exists() else args[0], *args[1:]]
+        log = self.logs / f"{name}.log"
+        env = {**os.environ, "OMP_NUM_THREADS": os.environ.get("OMP_NUM_THREADS", "1"),
+               "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl"), "HF_HUB_OFFLINE": os.environ.get("HF_HUB_OFFLINE", "1")}
+        start = time.time()
+        with open(log, "w") as f:
+            rc = subprocess.run(args, stdout=f, stderr=subprocess.STDOUT, env=env).returncode
+        self.commands.append({"stage": name, "command": shlex.join(args), "log": str(log.relative_to(self.out)),
+                              "exit_code": rc, "seconds": round(time.time() - start, 1)})
+        self.ledger.write_text(json.dumps(self.commands, indent=2) + "\n")
+        if rc != 0:
+            tail = "".join(log.read_text(errors="replace").splitlines(keepends=True)[-25:])
+            raise StageFailed(f"stage {name!r} failed (exit {rc}); last lines of {log}:\n{tail}")
+
+    def note(self, name: str, what: str, seconds: float) -> None:
+        """Record an in-process stage (no command line) in the ledger."""
+        self.commands.append({"stage": name, "command": what, "exit_code": 0, "seconds": round(seconds, 1)})
+        self.ledger.write_text(json.dumps(self.commands, indent=2) + "\n")
