@@ -9,6 +9,14 @@ import sys
 
 # MuJoCo picks its GL backend when first imported: default to headless EGL (osmesa is the alternative).
 os.environ.setdefault("MUJOCO_GL", "egl")
+try:
+    import mujoco  # noqa: F401, E402
+except Exception as err:  # a missing GL library surfaces as AttributeError/OSError deep inside PyOpenGL
+    raise ImportError(
+        f"MuJoCo could not load its OpenGL backend MUJOCO_GL={os.environ['MUJOCO_GL']!r} "
+        f"({type(err).__name__}: {err}). Use MUJOCO_GL=egl (needs libegl1, e.g. Mesa), MUJOCO_GL=osmesa "
+        "(needs libosmesa6), or MUJOCO_GL=disable for state-only runs (render_cameras=False)."
+    ) from err
 
 import gymnasium as gym  # noqa: E402
 

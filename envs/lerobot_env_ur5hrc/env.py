@@ -46,6 +46,8 @@ class UR5HRCEnv(gym.Env):
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']}, got {render_mode!r}")
         if not isinstance(image_size, int) or image_size < 16:
             raise ValueError(f"image_size must be an int >= 16, got {image_size!r}")
+        if not isinstance(obs_window, int) or obs_window < 2:
+            raise ValueError(f"obs_window (T_obs, 100 Hz samples per history) must be an int >= 2, got {obs_window!r}")
         self.task_name = task
         self._task = make_task(task)
         self.profile = get_profile(human_profile)

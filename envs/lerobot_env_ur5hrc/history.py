@@ -26,5 +26,9 @@ class HistoryWindow:
         self._buffer[self._next + self.length] = row
         self._next = (self._next + 1) % self.length
 
+    def push_rows(self, rows: np.ndarray) -> None:
+        for row in rows:
+            self.push(row)
+
     def window(self) -> np.ndarray:
         return self._buffer[self._next : self._next + self.length].copy()

@@ -4,7 +4,8 @@ The human's intent is a latent trajectory p*(t) of the point it cares about (the
 EE handle in physical interaction, its own hand in remote cooperation), built
 from minimum-jerk segments (Flash & Hogan 1985). Tasks steer it with `move_to`
 (append a segment) and `redirect` (drop the plan and head elsewhere after the
-profile's reaction delay: an intent change).
+profile's reaction delay: an intent change; p* stops there and turns, so its
+velocity restarts from zero).
 
 * Physical interaction (`coupled`): the hand holds the handle, so the tracked hand
   is the handle, and the human pushes with f_h = K_h (p* - x) + D_h (v* - xdot),
@@ -15,9 +16,12 @@ profile's reaction delay: an intent change).
 Profiles change gains, speed, delays, noise and disagreement (see PROFILES).
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
+
+GRIP_SETTLE_TIME = 0.15  # s, time constant of the hand closing onto the handle after grabbing
 
 
 @dataclass(frozen=True)
@@ -60,6 +64,9 @@ class MinJerkSegment:
     start: np.ndarray
     end: np.ndarray
 
+    def __post_init__(self):
+        self._delta = self.end - self.start
+
     @property
     def end_time(self) -> float:
         return self.start_time + self.duration
@@ -68,8 +75,7 @@ class MinJerkSegment:
         tau = min(max((t - self.start_time) / self.duration, 0.0), 1.0)
         shape = tau**3 * (10.0 - 15.0 * tau + 6.0 * tau**2)
         rate = 30.0 * tau**2 * (1.0 - tau) ** 2 / self.duration
-        delta = self.end - self.start
-        return self.start + shape * delta, rate * delta
+        return self.start + shape * self._delta, rate * self._delta
 
 
 class ScriptedHuman:
@@ -85,6 +91,8 @@ class ScriptedHuman:
         self.intent_change_times: list[float] = []  # when each redirect takes effect in p*
         self.time = time  # last tick time, so new segments never start in the past
         self._grip_offset = np.zeros(3)  # hand-to-handle offset, fades out after grabbing
+        self._noise = np.zeros((0, 3))  # force noise, drawn 10 ticks at a time
+        self._noise_index = 0
         tremor_dir = rng.normal(size=3)
         self._tremor_dir = tremor_dir / np.linalg.norm(tremor_dir)
         self._tremor_phase = rng.uniform(0, 2 * np.pi)
@@ -165,8 +173,11 @@ class ScriptedHuman:
         norm = np.sqrt(force @ force)
         if norm > prof.max_force:
             force *= prof.max_force / norm
-        self.force = force + prof.force_noise * self.rng.standard_normal(3)
-        self._grip_offset *= np.exp(-dt / 0.15)
+        if self._noise_index == len(self._noise):
+            self._noise, self._noise_index = self.rng.standard_normal((10, 3)), 0
+        self.force = force + prof.force_noise * self._noise[self._noise_index]
+        self._noise_index += 1
+        self._grip_offset *= math.exp(-dt / GRIP_SETTLE_TIME)
         self.hand_pos = handle_pos + self._grip_offset
         self.hand_vel = handle_vel.copy()
         return self.force

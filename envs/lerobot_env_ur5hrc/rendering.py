@@ -2,7 +2,8 @@
 
 Backend: MuJoCo reads MUJOCO_GL when it is first imported; the package `__init__`
 sets it to `egl` (headless, works with Mesa llvmpipe) when unset. `MUJOCO_GL=osmesa`
-(software, needs libosmesa6) is the alternative where EGL is missing.
+(software, needs libosmesa6) is the alternative where EGL is missing;
+`MUJOCO_GL=disable` loads no GL at all (state-only runs).
 """
 
 import os

@@ -8,7 +8,7 @@ Grasping simplification: a parallel gripper closes on the object by friction
 contacts, but the hold itself is a weld equality (`grasp`) switched on when the
 gripper is commanded closed and both fingers touch the same object, and off when
 the gripper opens. The weld carries the payload, so its weight reaches the F/T
-sensor as on the real arm.
+sensor as on the real arm; while welded the object has no contacts of its own.
 """
 
 from importlib import resources
@@ -27,6 +27,7 @@ CONTROL_DT = 0.01
 PHYSICS_STEPS_PER_TICK = 5
 FINGER_TRAVEL = 0.04  # m per finger
 ARM_DOF = 6
+FT_BATCH_TICKS = 10  # F/T batch size: one env step
 N_OBJECTS = 3
 SHAPES = ("cube", "cylinder", "block")
 SHAPE_HALF_HEIGHT = {"cube": 0.02, "cylinder": 0.025, "block": 0.035}
@@ -59,12 +60,10 @@ class UR5Sim:
         self._geom_to_object = {g: n for n, geoms in self.shape_geoms.items() for g in geoms.values()}
         self.object_qpos = {n: m.jnt_qposadr[m.body_jntadr[b]] for n, b in self.object_bodies.items()}
         self.object_dof = {n: m.jnt_dofadr[m.body_jntadr[b]] for n, b in self.object_bodies.items()}
-        self.object_shape = {n: SHAPES[0] for n in self.object_names}
-        self.obstacle_geoms = (m.geom("obstacle_low").id, m.geom("obstacle_high").id)
-        self.check_obstacle_contact = False  # set by tasks that place an obstacle
+        self._active_geom = {n: self.shape_geoms[n][SHAPES[0]] for n in self.object_names}
+        self._obstacle_sensors = [m.sensor_adr[m.sensor(f"hit_obstacle_{kind}").id] for kind in ("low", "high")]
         self.controller = CartesianImpedanceController(gains, m.actuator_ctrlrange[:ARM_DOF, 1].copy())
-        self.ft = FTSensor(m, self.data, ft_noise_std)
-        self.torque_limits = m.actuator_ctrlrange[:ARM_DOF, 1].copy()
+        self.ft = FTSensor(m, self.data, ft_noise_std, max_ticks=FT_BATCH_TICKS)
 
         self.force_history = HistoryWindow(obs_window, 6)
         self.motion_history = HistoryWindow(obs_window, 6)
@@ -84,12 +83,23 @@ class UR5Sim:
         self.held_object: str | None = None
         self.contact_obstacle = False
         self.human: ScriptedHuman | None = None
-        self._ft_row = np.zeros(6)
         self._motion_row = np.zeros(6)
         self._human_row = np.zeros(6)
-        self._noise = np.zeros((10, 6))
-        self._noise_index = 0
         self._rng = np.random.default_rng(0)
+        # Views into MjData, made once: attribute access on MjData builds a new array every time.
+        d = self.data
+        self._qvel_arm = d.qvel[:ARM_DOF]
+        self._bias_arm = d.qfrc_bias[:ARM_DOF]
+        self._ctrl_arm = d.ctrl[:ARM_DOF]
+        self._ctrl_fingers = d.ctrl[ARM_DOF : ARM_DOF + 2]
+        self._xfrc_tool = d.xfrc_applied[self.tool_body]
+        self._tool_com = d.xipos[self.tool_body]
+        self._hand_mocap_pos = d.mocap_pos[self.hand_mocap]
+        self._tcp_pos = d.site_xpos[self.tcp_id]
+        self._tcp_mat = d.site_xmat[self.tcp_id]
+        self._handle_site_pos = d.site_xpos[self.handle_id]
+        self._jac_arm = self.jac[:, :ARM_DOF]
+        self._sensordata = d.sensordata
 
     # ---------------------------------------------------------------- reset
     def reset(self, q_arm: np.ndarray, rng: np.random.Generator, human: ScriptedHuman) -> None:
@@ -101,7 +111,6 @@ class UR5Sim:
         self.held_object = None
         self.gripper_command = 0.0
         self.contact_obstacle = False
-        self.check_obstacle_contact = False
         self.human = human
         self._rng = rng
         mujoco.mj_forward(m, d)
@@ -109,12 +118,15 @@ class UR5Sim:
         self.set_target(self.ee_pos.copy(), tool_rotvec(self.ee_mat), 0.0)
 
     def settle(self) -> None:
-        """Call after placing objects: recompute state and start fresh histories."""
+        """Call after placing objects: the controller takes hold, histories start from this state."""
         mujoco.mj_forward(self.model, self.data)
+        self._sense()
+        self._apply_control()
+        mujoco.mj_forward(self.model, self.data)  # sensors see the held (not falling) arm
         self.contact_obstacle = False
         self._sense()
-        self._refresh_noise()
-        self.force_history.fill(self.ft.measure(self._noise[0]))
+        self.ft.record(0)
+        self.force_history.fill(self.ft.readings(1, self._rng.standard_normal((1, 6)))[0])
         self.motion_history.fill(self._motion_row)
         self.human_history.fill(self._human_row)
 
@@ -160,7 +172,7 @@ class UR5Sim:
             m.geom_group[geom] = 0 if active else HIDDEN_GROUP
             if active:
                 m.geom_rgba[geom] = rgba
-        self.object_shape[name] = shape
+                self._active_geom[name] = geom
         adr, dof = self.object_qpos[name], self.object_dof[name]
         self.data.qpos[adr : adr + 3] = pos
         self.data.qpos[adr + 3 : adr + 7] = [np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
@@ -172,53 +184,54 @@ class UR5Sim:
 
     # ---------------------------------------------------------------- stepping
     def run_ticks(self, n_ticks: int) -> None:
-        for _ in range(n_ticks):
-            self._tick()
+        """Advance n_ticks controller ticks; F/T readings are computed per batch of up to 10 ticks."""
+        done = 0
+        while done < n_ticks:
+            batch = min(FT_BATCH_TICKS, n_ticks - done)
+            for tick in range(batch):
+                self._tick()
+                self.ft.record(tick)
+            self.force_history.push_rows(self.ft.readings(batch, self._rng.standard_normal((batch, 6))))
+            done += batch
         self._update_grasp()
 
     def _tick(self) -> None:
         m, d = self.model, self.data
-        human = self.human
-        f_h = human.tick(d.time, CONTROL_DT, self.handle_pos, self.handle_vel)
-        if human.coupled:
-            # xfrc_applied acts at the body COM: add the moment of f_h about it.
-            xfrc = d.xfrc_applied[self.tool_body]
-            xfrc[:3] = f_h
-            xfrc[3:] = cross3(self.handle_pos - d.xipos[self.tool_body], f_h)
-        else:
-            d.xfrc_applied[self.tool_body] = 0.0
-        d.mocap_pos[self.hand_mocap] = human.hand_pos
-        d.ctrl[:ARM_DOF] = self.controller.torques(
-            self.ee_pos, self.ee_mat.ravel(), self.twist, self.jac[:, :ARM_DOF],
-            d.qvel[:ARM_DOF], d.qfrc_bias[:ARM_DOF], self.target_pos, self.target_quat,
-        )
-        d.ctrl[ARM_DOF : ARM_DOF + 2] = FINGER_TRAVEL * (1.0 - self.gripper_command)
+        self._apply_control()
         mujoco.mj_step2(m, d)
         mujoco.mj_step(m, d, nstep=PHYSICS_STEPS_PER_TICK - 1)
         mujoco.mj_step1(m, d)
         self._sense()
-        if self._noise_index == len(self._noise):
-            self._refresh_noise()
-        self.force_history.push(self.ft.measure(self._noise[self._noise_index]))
-        self._noise_index += 1
         self.motion_history.push(self._motion_row)
         self.human_history.push(self._human_row)
-        if self.check_obstacle_contact and d.ncon and not self.contact_obstacle:
-            geoms = d.contact.geom
-            self.contact_obstacle = bool(((geoms == self.obstacle_geoms[0]) | (geoms == self.obstacle_geoms[1])).any())
+        sensors = self._sensordata
+        if sensors[self._obstacle_sensors[0]] or sensors[self._obstacle_sensors[1]]:
+            self.contact_obstacle = True
 
-    def _refresh_noise(self) -> None:
-        self._noise = self._rng.standard_normal((10, 6))
-        self._noise_index = 0
+    def _apply_control(self) -> None:
+        """Human force, hand mocap and joint torques from the last sensed state (held for one tick)."""
+        human = self.human
+        f_h = human.tick(self.data.time, CONTROL_DT, self.handle_pos, self.handle_vel)
+        if human.coupled:
+            # xfrc_applied acts at the body COM: add the moment of f_h about it.
+            self._xfrc_tool[:3] = f_h
+            self._xfrc_tool[3:] = cross3(self.handle_pos - self._tool_com, f_h)
+        else:
+            self._xfrc_tool[:] = 0.0
+        self._hand_mocap_pos[:] = human.hand_pos
+        self._ctrl_arm[:] = self.controller.torques(
+            self.ee_pos, self._tcp_mat, self.twist, self._jac_arm,
+            self._qvel_arm, self._bias_arm, self.target_pos, self.target_quat,
+        )
+        self._ctrl_fingers[:] = FINGER_TRAVEL * (1.0 - self.gripper_command)
 
     def _sense(self) -> None:
         """Read the TCP, handle and hand state at the current time (kinematics are fresh)."""
-        m, d = self.model, self.data
-        mujoco.mj_jacSite(m, d, self.jacp, self.jacr, self.tcp_id)
-        np.matmul(self.jac[:, :ARM_DOF], d.qvel[:ARM_DOF], out=self.twist)
-        self.ee_pos = d.site_xpos[self.tcp_id].copy()
-        self.ee_mat = d.site_xmat[self.tcp_id].reshape(3, 3).copy()
-        self.handle_pos = d.site_xpos[self.handle_id].copy()
+        mujoco.mj_jacSite(self.model, self.data, self.jacp, self.jacr, self.tcp_id)
+        np.matmul(self._jac_arm, self._qvel_arm, out=self.twist)
+        self.ee_pos = self._tcp_pos.copy()
+        self.ee_mat = self._tcp_mat.reshape(3, 3).copy()
+        self.handle_pos = self._handle_site_pos.copy()
         self.handle_vel = self.ee_vel + cross3(self.ee_angvel, self.handle_pos - self.ee_pos)
         self._motion_row[:3] = self.ee_pos
         self._motion_row[3:] = self.ee_vel
@@ -239,10 +252,10 @@ class UR5Sim:
         return touches
 
     def _update_grasp(self) -> None:
-        m, d = self.model, self.data
         if self.gripper_command < 0.5:
             if self.held_object is not None:
-                d.eq_active[self.grasp_eq] = 0
+                self._set_collisions(self.held_object, True)
+                self.data.eq_active[self.grasp_eq] = 0
                 self.held_object = None
             return
         if self.held_object is not None:
@@ -269,13 +282,23 @@ class UR5Sim:
         m.eq_data[self.grasp_eq, 6:10] = rel_quat
         m.eq_data[self.grasp_eq, 10] = 1.0
         d.eq_active[self.grasp_eq] = 1
+        # While welded the finger contacts only squeeze what the weld already holds: drop them
+        # (a third of the physics time while carrying). The object collides again once released.
+        self._set_collisions(name, False)
         self.held_object = name
+
+    def _set_collisions(self, name: str, on: bool) -> None:
+        geom = self._active_geom[name]
+        self.model.geom_contype[geom] = 1 if on else 0
+        self.model.geom_conaffinity[geom] = 3 if on else 0
 
     # ---------------------------------------------------------------- state
     @property
     def gripper_closure(self) -> float:
+        """0 open .. 1 closed (clipped: soft joint limits let the fingers overshoot by a hair)."""
         q = self.data.qpos
-        return 1.0 - (q[self.finger_qpos[0]] + q[self.finger_qpos[1]]) / (2 * FINGER_TRAVEL)
+        opening = (q[self.finger_qpos[0]] + q[self.finger_qpos[1]]) / (2 * FINGER_TRAVEL)
+        return min(max(1.0 - opening, 0.0), 1.0)
 
     def agent_pos(self) -> np.ndarray:
         out = np.empty(13, dtype=np.float32)

@@ -19,7 +19,8 @@
   </option>
 
   <visual>
-    <quality shadowsize="0" offsamples="0"/>
+    <!-- coarse tessellation of the primitive shapes: with Mesa llvmpipe it halves the render time -->
+    <quality shadowsize="0" offsamples="0" numslices="12" numstacks="6"/>
     <global offwidth="640" offheight="480"/>
     <headlight ambient="0.45 0.45 0.45" diffuse="0.5 0.5 0.5" specular="0 0 0"/>
   </visual>
@@ -198,5 +199,8 @@
   <sensor>
     <force name="ft_force" site="ft_site"/>
     <torque name="ft_torque" site="ft_site"/>
+    <!-- Robot-obstacle contact, evaluated in C every physics step -->
+    <contact name="hit_obstacle_low" geom1="obstacle_low" subtree2="link1" data="found"/>
+    <contact name="hit_obstacle_high" geom1="obstacle_high" subtree2="link1" data="found"/>
   </sensor>
 </mujoco>

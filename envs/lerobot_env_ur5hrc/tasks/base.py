@@ -52,7 +52,6 @@ class Task:
         self.mode = MODE_AUTONOMOUS
         self.instruction = ""
         self.human: ScriptedHuman | None = None
-        self.intent_changed = False
 
     def reset(self, sim: UR5Sim, rng: np.random.Generator, profile: HumanProfile) -> None:
         raise NotImplementedError

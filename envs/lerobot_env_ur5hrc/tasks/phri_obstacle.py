@@ -56,7 +56,6 @@ class PHRIObstacle(Task):
         self.start_arm(sim, rng, self.start, human)
         used = "obstacle_low" if self.kind == "low" else "obstacle_high"
         sim.place_mocap(used, obstacle_pos)  # the other one stays parked off the table
-        sim.check_obstacle_contact = True
         self.layout_objects(sim, rng)  # decoration: they sit below the path
         sim.settle()
         human.grab(sim.data.time, sim.handle_pos)

@@ -1,0 +1,64 @@
+"""What the cameras may and may not see: the obstacle never, the slots only once the arm is guided there."""
+
+import mujoco
+import numpy as np
+
+from lerobot_env_ur5hrc import make_expert
+from lerobot_env_ur5hrc.sim import OBSTACLE_GROUP
+
+
+def render_both(env) -> list[np.ndarray]:
+    sim, cams = env.unwrapped.sim, env.unwrapped._cameras()
+    mujoco.mj_kinematics(sim.model, sim.data)
+    return [cams.render(sim.data, cam) for cam in ("front", "wrist")]
+
+
+def render_without(env, body: str) -> list[np.ndarray]:
+    """The two views with `body` moved far away (restored afterwards)."""
+    sim = env.unwrapped.sim
+    mocap = sim.model.body_mocapid[sim.model.body(body).id]
+    saved = sim.data.mocap_pos[mocap].copy()
+    sim.data.mocap_pos[mocap] = [5.0, 5.0, -3.0]
+    images = render_both(env)
+    sim.data.mocap_pos[mocap] = saved
+    mujoco.mj_kinematics(sim.model, sim.data)
+    return images
+
+
+def test_obstacle_is_in_view_but_never_rendered(make_env):
+    env = make_env("PHRIObstacle", render_cameras=True, image_size=64)
+    for seed in range(4):
+        env.reset(seed=seed)
+        body = f"obstacle_{env.unwrapped.task_rules.kind}"
+        with_obstacle, without = render_both(env), render_without(env, body)
+        for a, b in zip(with_obstacle, without, strict=True):
+            np.testing.assert_array_equal(a, b)
+        # It stands in the front camera's field of view: showing its geom group reveals it.
+        option = env.unwrapped._cameras()._option
+        option.geomgroup[OBSTACLE_GROUP] = 1
+        revealed = render_both(env)[0]
+        option.geomgroup[OBSTACLE_GROUP] = 0
+        assert np.abs(revealed.astype(int) - with_obstacle[0]).sum() > 0
+
+
+def test_slots_stay_out_of_view_until_the_human_guides_the_arm_there(make_env):
+    env = make_env("GuidedPlace", render_cameras=True, image_size=64)
+    obs, _ = env.reset(seed=2)
+    expert = make_expert(env)
+    expert.reset()
+    rules = env.unwrapped.task_rules
+    slot = f"slot_{rules.right_slot}"
+    checked = 0
+    while rules.phase == "bring":
+        if checked % 5 == 0:
+            for a, b in zip(render_both(env), render_without(env, slot), strict=True):
+                np.testing.assert_array_equal(a, b)
+        obs, _, terminated, truncated, _ = env.step(expert(obs))
+        checked += 1
+        assert not (terminated or truncated)
+    while rules.phase != "place":
+        obs, _, terminated, truncated, _ = env.step(expert(obs))
+        assert not (terminated or truncated)
+    wrist, wrist_without_slot = render_both(env)[1], render_without(env, slot)[1]
+    assert np.abs(wrist.astype(int) - wrist_without_slot).sum() > 0  # now the wrist camera sees it
+    assert checked > 10
