@@ -125,7 +125,8 @@ class IDAGCConfig(PreTrainedConfig):
         keep_keys_through_processors([self.future_key, self.future_mask_key, self.mode_key])
         if self.n_obs_steps != 1:
             raise ValueError(
-                f"IDAGC takes one observation step (history lives in the 100 Hz windows); got n_obs_steps={self.n_obs_steps}."
+                "IDAGC takes one observation step (history lives in the 100 Hz windows); "
+                f"got n_obs_steps={self.n_obs_steps}."
             )
         if self.n_action_steps > self.chunk_size:
             raise ValueError(
@@ -139,7 +140,9 @@ class IDAGCConfig(PreTrainedConfig):
         if self.use_force and not (self.force_causal_conv or self.force_spectrogram):
             raise ValueError("use_force=true needs force_causal_conv or force_spectrogram switched on.")
         if self.default_mode not in range(NUM_MODES):
-            raise ValueError(f"default_mode must be 0 (autonomous), 1 (remote) or 2 (physical), got {self.default_mode}.")
+            raise ValueError(
+                f"default_mode must be 0 (autonomous), 1 (remote) or 2 (physical), got {self.default_mode}."
+            )
         if self.dim_model % self.n_heads or self.intent_dim % self.intent_heads:
             raise ValueError("dim_model and intent_dim must be divisible by their number of heads.")
 
@@ -170,7 +173,8 @@ class IDAGCConfig(PreTrainedConfig):
             self._require(self.motion_key, "use_intent")
             if self.use_human_track:
                 self._require(self.human_key, "use_human_track")
-        for key, switch in ((self.force_key, "use_force"), (self.motion_key, "use_intent"), (self.human_key, "use_human_track")):
+        windows = ((self.force_key, "use_force"), (self.motion_key, "use_intent"), (self.human_key, "use_human_track"))
+        for key, switch in windows:
             ft = self.input_features.get(key)
             if ft is not None and getattr(self, switch) and ft.shape != (self.obs_window, 6):
                 raise ValueError(f"'{key}' must have shape ({self.obs_window}, 6) (obs_window), got {ft.shape}.")

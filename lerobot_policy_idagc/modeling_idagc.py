@@ -75,7 +75,8 @@ class IDAGCPolicy(PreTrainedPolicy):
                 mask = batch.get(cfg.future_mask_key)
                 mask = torch.ones(future.shape[:2], device=future.device) if mask is None else mask.float()
             else:
-                self._warn_once("future", f"IDAGC: no '{cfg.future_key}' label in the batch: the intent (KL, recon) loss is off.")
+                self._warn_once("future", f"IDAGC: no '{cfg.future_key}' label in the batch: "
+                                          "the intent (KL, recon) loss is off.")
         if cfg.use_mode_head or cfg.use_intent:
             if cfg.mode_key in batch:
                 mode = batch[cfg.mode_key].long().reshape(-1)
@@ -90,7 +91,8 @@ class IDAGCPolicy(PreTrainedPolicy):
         out = self.network(batch, mode_override=gating, future=future, future_mask=future_mask)
 
         # Behaviour cloning: squared error over the chunk, padded steps excluded.
-        valid = ~batch[f"{ACTION}_is_pad"] if f"{ACTION}_is_pad" in batch else torch.ones(out.actions.shape[:2], dtype=torch.bool, device=out.actions.device)
+        pad = batch.get(f"{ACTION}_is_pad")
+        valid = torch.ones(out.actions.shape[:2], dtype=torch.bool, device=out.actions.device) if pad is None else ~pad
         sq = F.mse_loss(out.actions, batch[ACTION], reduction="none").mean(-1)  # (B, chunk)
         bc = (sq * valid).sum(1) / valid.sum(1).clamp_min(1)
         per_sample = cfg.gamma * bc
@@ -139,16 +141,17 @@ class IDAGCPolicy(PreTrainedPolicy):
         return self.network.gating_mode(logits, None, tokens.shape[0], tokens.device)
 
     @torch.no_grad()
-    def predict_intent(self, batch: dict[str, Tensor], n_samples: int = 1) -> Tensor:
+    def predict_intent(self, batch: dict[str, Tensor], n_samples: int = 1, mode: Tensor | None = None) -> Tensor:
         """K future-trajectory samples from the prior, (B, K, T_fut, 6) [x, y, z, vx, vy, vz] in dataset units.
 
-        The batch is a preprocessed one (normalized windows, task embedding); the HIE input
-        is gated by the predicted mode, as at inference.
+        The batch is a preprocessed one (normalized windows, task embedding). The HIE input is
+        gated by the predicted mode, as at inference, unless `mode` (B,) is given (e.g. the
+        `intent.mode` label, to score the intent encoder apart from the mode head).
         """
         if self.network.intent is None:
             raise RuntimeError("predict_intent needs the intent encoder (use_intent=true).")
         if n_samples < 1:
             raise ValueError(f"n_samples must be >= 1, got {n_samples}.")
-        past = self.network.intent_input(batch, self.predict_mode(batch))
+        past = self.network.intent_input(batch, self.predict_mode(batch) if mode is None else mode.reshape(-1))
         futures = self.network.intent.sample_futures(past, n_samples)
         return futures * self.future_std + self.future_mean

@@ -52,8 +52,10 @@ class IDAGCNetwork(nn.Module):
                                    config.force_conv_layers, config.spectrogram_n_fft, config.spectrogram_hop,
                                    config.spectrogram_resnet_stages, config.vision_norm_groups)
                       if config.use_force else None)
-        num_obs_tokens = int(config.use_language) + len(config.camera_keys) + int(config.use_state) + int(config.use_force)
-        self.mode_head = ModeHead(d, num_obs_tokens, config.head_hidden_dim, NUM_MODES) if config.use_mode_head else None
+        num_obs_tokens = (int(config.use_language) + len(config.camera_keys) + int(config.use_state)
+                          + int(config.use_force))
+        self.mode_head = (ModeHead(d, num_obs_tokens, config.head_hidden_dim, NUM_MODES)
+                          if config.use_mode_head else None)
         if config.use_intent:
             self.intent = HumanIntentEncoder(
                 input_dim=12, output_dim=6, obs_window=config.obs_window, future_window=config.future_window,

@@ -69,7 +69,7 @@ class TaskEmbeddingProcessorStep(ProcessorStep):
         embeddings = state.get("embeddings")
         if embeddings is None or len(self.tasks) != embeddings.shape[0]:
             raise ValueError("idagc_task_embedding: saved task list and embedding tensor do not match.")
-        self._cache.embeddings = dict(zip(self.tasks, embeddings, strict=True))
+        self._cache = TaskEmbeddingCache(self.text_model_path, dict(zip(self.tasks, embeddings, strict=True)))
 
     def transform_features(
         self, features: dict[PipelineFeatureType, dict[str, PolicyFeature]]

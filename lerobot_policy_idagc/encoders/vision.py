@@ -57,12 +57,12 @@ class FiLMResNetEncoder(nn.Module):
         self.pool = SpatialSoftmax(self.blocks[-1].conv2.out_channels, num_keypoints)
         self.project = nn.Linear(2 * num_keypoints, out_dim)
         self.image_resize = image_resize
-        # NHWC is oneDNN's fast layout on CPU and the tensor-core layout on GPU.
-        self.to(memory_format=torch.channels_last)
 
     def forward(self, images: Tensor, condition: Tensor | None) -> Tensor:
         if self.image_resize is not None and images.shape[-1] != self.image_resize:
             images = F.interpolate(images, size=(self.image_resize, self.image_resize), mode="bilinear", antialias=True)
+        # NHWC activations are oneDNN's fast layout on CPU. The weights stay contiguous:
+        # safetensors refuses to save channels-last tensors (weights and optimizer state).
         h = self.stem(images.contiguous(memory_format=torch.channels_last))
         for block, film in zip(self.blocks, self.films, strict=True):
             h = block(h)

@@ -1,48 +1,80 @@
-"""Run sizes of `idagc-report`: one CPU-sized quick run, one GPU-sized full run, same commands."""
+"""What `idagc-report` trains and how big: one CPU-sized quick run, one GPU-sized full run, same commands."""
 
 from dataclasses import dataclass, field
 
 TASKS = ("PHRIObstacle-v0", "RemoteHandover-v0", "GuidedPlace-v0")
 
+# Method -> lerobot-train flags, all on the same data, steps and batch (the paper's Table I comparison).
+METHODS = {
+    "IDAGC": ["--policy.type=idagc"],
+    "IDAGC no HIE": ["--policy.type=idagc", "--policy.use_intent=false"],
+    "IDAGC no force": ["--policy.type=idagc", "--policy.use_force=false"],
+    "IDAGC no FiLM": ["--policy.type=idagc", "--policy.use_film=false"],
+    # LeRobot's ACT, with IDAGC's chunk and ensembling; no ImageNet weights offline.
+    "ACT": ["--policy.type=act", "--policy.pretrained_backbone_weights=null", "--policy.chunk_size=10",
+            "--policy.n_action_steps=1", "--policy.temporal_ensemble_coeff=0.01"],
+}
+
+
+def slug(method: str) -> str:
+    return method.lower().replace(" ", "_")
+
 
 @dataclass(frozen=True)
 class RunSize:
     name: str
+    methods: tuple[str, ...]
     episodes_per_task: int
     image_size: int
     train_steps: int
     batch_size: int
     eval_episodes: int
-    # lerobot-train --policy.* overrides; empty = the paper-sized defaults of IDAGCConfig.
-    policy_overrides: dict = field(default_factory=dict)
+    video: bool
+    # --policy.* overrides per policy type; empty = the paper-sized defaults.
+    overrides: dict = field(default_factory=dict)
     intent_epochs: int = 30
     record_seed: int = 0
     eval_seed: int = 100_000  # evaluation seeds never overlap the recorded ones
 
+    def train_flags(self, method: str) -> list[str]:
+        flags = METHODS[method]
+        policy_type = flags[0].split("=", 1)[1]
+        extra = [f"--policy.{k}={str(v).lower() if isinstance(v, bool) else v}"
+                 for k, v in self.overrides.get(policy_type, {}).items()]
+        return [*flags, *extra]
+
 
 QUICK = RunSize(
     name="quick",
+    methods=("IDAGC", "ACT"),
     episodes_per_task=6,
     image_size=64,
     train_steps=300,
     batch_size=16,
     eval_episodes=4,
-    policy_overrides=dict(
-        dim_model=64, n_layers=2, n_heads=4, dim_feedforward=128, head_hidden_dim=128,
-        intent_dim=64, intent_heads=4, intent_past_layers=1, intent_future_layers=1, intent_decoder_layers=1,
-        intent_dim_feedforward=128, latent_dim=16, spatial_softmax_keypoints=16, image_resize=64,
-        force_spectrogram=False, force_conv_channels=32, optimizer_lr=3e-4,
-    ),
+    video=False,
+    overrides={
+        "idagc": dict(
+            dim_model=64, n_layers=2, n_heads=4, dim_feedforward=128, head_hidden_dim=128,
+            intent_dim=64, intent_heads=4, intent_past_layers=1, intent_future_layers=1, intent_decoder_layers=1,
+            intent_dim_feedforward=128, latent_dim=16, spatial_softmax_keypoints=16,
+            force_spectrogram=False, force_conv_channels=32, optimizer_lr=3e-4,
+        ),
+        "act": dict(dim_model=64, n_heads=4, dim_feedforward=128, n_encoder_layers=2, n_vae_encoder_layers=2,
+                    optimizer_lr=3e-4, optimizer_lr_backbone=3e-4),
+    },
     intent_epochs=15,
 )
 
 FULL = RunSize(
     name="full",
+    methods=tuple(METHODS),
     episodes_per_task=100,
     image_size=128,
     train_steps=30_000,
     batch_size=64,
     eval_episodes=50,
+    video=True,
 )
 
 SIZES = {s.name: s for s in (QUICK, FULL)}

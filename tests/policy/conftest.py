@@ -14,6 +14,7 @@ import torch
 
 T_OBS, T_FUT, FPS, SENSOR_HZ = 50, 100, 10, 100
 IMAGE_SIZE = 128
+SYNTHETIC_REPO_ID = "local/idagc_synthetic"
 TASKS = ["place the plug in the slot the human shows", "hand the cube to the human"]
 
 
@@ -71,7 +72,8 @@ def episode_frames(rng: np.random.Generator, mode: int, n_frames: int, image_siz
         gripper = np.float32(0.5 + 0.5 * np.tanh(5 * ee_now[2] - 1.5))
         rotvec = (0.1 * np.cos([ee_now[0], ee_now[1], ee_now[2]])).astype(np.float32)
         state = np.concatenate([q, [gripper], ee_now[:3], rotvec]).astype(np.float32)
-        action = np.concatenate([ee_now[:3] + 0.1 * ee_now[3:] + 0.0005 * f_now[:3], rotvec, [gripper]]).astype(np.float32)
+        target = ee_now[:3] + 0.1 * ee_now[3:] + 0.0005 * f_now[:3]  # lead the motion, yield to the force
+        action = np.concatenate([target, rotvec, [gripper]]).astype(np.float32)
         colour = np.array([1.0, 0.3, 0.2]) if mode == 2 else np.array([0.2, 0.4, 1.0])
         frames.append({
             "observation.images.front": _blob_image(ee_now[:2] - np.array([0.4, 0.0]), colour, image_size),
@@ -95,7 +97,7 @@ def make_synthetic_dataset(root: Path, n_episodes: int = 4, n_frames: int = 24, 
 
     features = {k: v for k, v in contract_features(image_size).items() if not k.startswith(drop)}
     rng = np.random.default_rng(seed)
-    dataset = LeRobotDataset.create(repo_id="local/idagc_synthetic", fps=FPS, features=features, root=root,
+    dataset = LeRobotDataset.create(repo_id=SYNTHETIC_REPO_ID, fps=FPS, features=features, root=root,
                                     robot_type="ur5", use_videos=False)
     for ep in range(n_episodes):
         mode = 2 if ep % 2 == 0 else 1
@@ -128,21 +130,16 @@ TINY_CONFIG = dict(
 )
 
 
-@pytest.fixture(scope="session")
-def tiny_config_kwargs() -> dict:
-    return dict(TINY_CONFIG)
-
-
 def tiny_cli_args() -> list[str]:
     """TINY_CONFIG as lerobot-train flags."""
     return [f"--policy.{k}={str(v).lower() if isinstance(v, bool) else v}" for k, v in TINY_CONFIG.items()]
 
 
-def load_batch(root: Path, config, batch_size: int = 8, seed: int = 0) -> dict:
-    """A raw training batch (delta-indexed action chunks, uint8 images scaled to [0, 1])."""
+def load_batch(root: Path, config, batch_size: int = 8, seed: int = 0, repo_id: str = SYNTHETIC_REPO_ID):
+    """(raw training batch, dataset meta): delta-indexed action chunks, uint8 images scaled to [0, 1]."""
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
-    dataset = LeRobotDataset("local/idagc_synthetic", root=root,
+    dataset = LeRobotDataset(repo_id, root=root,
                              delta_timestamps={"action": [i / FPS for i in config.action_delta_indices]})
     loader = torch.utils.data.DataLoader(dataset, batch_size=batch_size, shuffle=True,
                                          generator=torch.Generator().manual_seed(seed))
@@ -153,14 +150,14 @@ def load_batch(root: Path, config, batch_size: int = 8, seed: int = 0) -> dict:
     return batch, dataset.meta
 
 
-def build_policy(root: Path, **overrides):
+def build_policy(root: Path, repo_id: str = SYNTHETIC_REPO_ID, **overrides):
     """A tiny IDAGC built by LeRobot's own factory from the dataset at root, with its processors."""
     from lerobot.datasets.lerobot_dataset import LeRobotDatasetMetadata
     from lerobot.policies.factory import make_policy, make_pre_post_processors
 
     from lerobot_policy_idagc import IDAGCConfig
 
-    meta = LeRobotDatasetMetadata("local/idagc_synthetic", root=root)
+    meta = LeRobotDatasetMetadata(repo_id, root=root)
     config = IDAGCConfig(**{**TINY_CONFIG, **overrides})
     policy = make_policy(config, ds_meta=meta)
     preprocessor, postprocessor = make_pre_post_processors(config, dataset_stats=meta.stats)

@@ -27,9 +27,11 @@ def _train_args(root: Path, repo_id: str, output_dir: Path, flags: list[str]) ->
 
 
 @pytest.fixture(scope="module")
-def trained_run(synthetic_dataset_root, tiny_train_flags, tmp_path_factory) -> Path:
+def trained_run(recorded_dataset, tiny_train_flags, tmp_path_factory) -> Path:
+    """10 steps of a tiny IDAGC on the simulator's recording (tests/conftest.py)."""
+    repo_id, root = recorded_dataset
     output_dir = tmp_path_factory.mktemp("idagc_train") / "run"  # must not exist yet
-    _run(_train_args(synthetic_dataset_root, "local/idagc_synthetic", output_dir, tiny_train_flags))
+    _run(_train_args(Path(root), repo_id, output_dir, tiny_train_flags))
     return output_dir
 
 
@@ -42,7 +44,7 @@ def test_lerobot_train_writes_a_complete_checkpoint(trained_run):
     assert config["type"] == "idagc" and config["dim_model"] == 32
     preprocessor = json.loads((model_dir / "policy_preprocessor.json").read_text())
     step = next(s for s in preprocessor["steps"] if s["registry_name"] == "idagc_task_embedding")
-    assert len(step["config"]["tasks"]) == 2  # both task strings cached and saved
+    assert len(step["config"]["tasks"]) >= 2  # the recording's task strings, cached and saved
 
 
 def test_lerobot_train_resume_continues_from_the_checkpoint(trained_run):
@@ -52,3 +54,18 @@ def test_lerobot_train_resume_continues_from_the_checkpoint(trained_run):
     assert state["step"] == 20
     log = result.stdout + result.stderr
     assert "step:15" in log and "step:5 " not in log  # it went on from step 10 instead of starting over
+
+
+def test_lerobot_eval_runs_the_checkpoint_in_the_simulator(trained_run, recorded_dataset, tmp_path):
+    repo_id, root = recorded_dataset
+    image_size = json.loads((Path(root) / "meta" / "info.json").read_text())[
+        "features"]["observation.images.front"]["shape"][0]
+    output_dir = tmp_path / "eval"
+    _run([
+        str(BIN / "lerobot-eval"), f"--policy.path={trained_run / 'checkpoints' / 'last' / 'pretrained_model'}",
+        "--env.type=ur5_hrc", "--env.task=PHRIObstacle-v0", f"--env.image_size={image_size}",
+        "--env.episode_length=8", "--eval.n_episodes=1", "--eval.batch_size=1", "--eval.use_async_envs=false",
+        "--policy.device=cpu", f"--output_dir={output_dir}",
+    ])
+    info = json.loads((output_dir / "eval_info.json").read_text())
+    assert info["overall"]["n_episodes"] == 1

@@ -162,3 +162,16 @@ def test_mode_gating_picks_force_in_physical_and_the_hand_otherwise():
     x = gated_intent_input(mode, motion, None, None)
     torch.testing.assert_close(x[1, :, :6], motion[1])
     assert not x[:, :, 6:].any()
+
+
+def test_vision_encoder_loads_a_local_torchvision_weights_file(tmp_path):
+    from torchvision.models import resnet18
+
+    reference = resnet18(weights=None)  # BatchNorm weights: their running stats have no GroupNorm slot
+    path = tmp_path / "resnet18.pt"
+    torch.save(reference.state_dict(), path)
+    encoder = FiLMResNetEncoder(out_dim=16, cond_dim=8, weights_path=str(path))
+    torch.testing.assert_close(encoder.stem[0].weight, reference.conv1.weight, rtol=0, atol=0)
+    torch.testing.assert_close(encoder.blocks[-1].conv2.weight, reference.layer2[1].conv2.weight, rtol=0, atol=0)
+    with pytest.raises(FileNotFoundError, match="vision_weights_path"):
+        FiLMResNetEncoder(out_dim=16, cond_dim=8, weights_path=str(tmp_path / "missing.pt"))

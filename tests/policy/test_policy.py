@@ -16,10 +16,12 @@ def _observation(batch: dict, n: int = 2) -> dict:
     return obs
 
 
-def test_tiny_idagc_overfits_a_tiny_dataset(synthetic_dataset_root, build_tiny_policy, load_training_batch):
+def test_tiny_idagc_overfits_a_tiny_recording(recorded_dataset, build_tiny_policy, load_training_batch):
+    """The simulator's recording, all three modes in the batch; free bits off so the loss can fall to ~0."""
+    repo_id, root = recorded_dataset
     torch.manual_seed(0)
-    policy, pre, _, _ = build_tiny_policy(synthetic_dataset_root, kl_free_bits=0.0)
-    batch = pre(load_training_batch(synthetic_dataset_root, policy.config)[0])
+    policy, pre, _, _ = build_tiny_policy(root, repo_id=repo_id, kl_free_bits=0.0)
+    batch = pre(load_training_batch(root, policy.config, repo_id=repo_id)[0])
     optimizer = torch.optim.AdamW(policy.get_optim_params(), lr=2e-3)
     policy.train()
     history = []
@@ -93,6 +95,13 @@ def test_predict_intent_samples_futures_in_dataset_units(synthetic_dataset_root,
     assert ((futures.mean(dim=(0, 1, 2)) - mean).abs() < 5 * std).all()
     with pytest.raises(ValueError, match="n_samples"):
         policy.predict_intent(pre(_observation(raw)), n_samples=0)
+    # a given mode replaces the mode head's: physical and remote read different windows
+    obs = pre(_observation(raw, 3))
+    torch.manual_seed(1)
+    physical = policy.predict_intent(obs, n_samples=2, mode=torch.full((3,), 2))
+    torch.manual_seed(1)
+    remote = policy.predict_intent(obs, n_samples=2, mode=torch.full((3,), 1))
+    assert (physical - remote).abs().max() > 1e-5
 
 
 def test_inference_gates_the_intent_input_with_the_predicted_mode(synthetic_dataset_root, build_tiny_policy,
@@ -151,3 +160,20 @@ def test_missing_modalities_train_and_act_by_configuration(reduced_dataset_root,
         assert sum("intent (KL, recon) loss is off" in r.message for r in caplog.records) == 1
     action = post(policy.select_action(pre(_observation(raw))))
     assert action.shape == (2, 7) and torch.isfinite(action).all()
+
+
+def test_per_sample_loss_for_lerobot_sample_weighting(synthetic_dataset_root, build_tiny_policy,
+                                                      load_training_batch):
+    policy, pre, _, _ = build_tiny_policy(synthetic_dataset_root)
+    batch = pre(load_training_batch(synthetic_dataset_root, policy.config)[0])
+    batch["action_is_pad"][0, 5:] = True  # padded chunk steps must not count
+    policy.eval()  # no dropout; Z is still sampled (from the prior in eval), so fix the seed per call
+    torch.manual_seed(0)
+    per_sample, info = policy.forward(batch, reduction="none")
+    torch.manual_seed(0)
+    mean, _ = policy.forward(batch)
+    assert per_sample.shape == (8,)
+    torch.testing.assert_close(per_sample.mean(), mean)
+    batch["action"][0, 5:] += 100.0
+    torch.manual_seed(0)
+    torch.testing.assert_close(policy.forward(batch, reduction="none")[0], per_sample)

@@ -1,0 +1,265 @@
+"""`idagc-report`: record -> train -> evaluate -> intent comparison -> report/index.md.
+
+    idagc-report --quick                  # CPU-sized, ~10 min on 2 cores
+    idagc-report --size full --device cuda  # the GPU-sized run, same stages
+
+Every stage is a real CLI call (`ur5hrc-record`, `lerobot-train`,
+`lerobot-eval`) or an in-process evaluation, logged in OUT/commands.json with
+its log file. A stage whose output exists is not run again, so an interrupted
+report resumes where it stopped (`--fresh` starts over).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from tqdm.auto import tqdm
+
+from . import plots
+from .runner import Runner, StageFailed
+from .sizes import SIZES, TASKS, RunSize, slug
+from .train_log import parse_train_log
+
+REPO_ID = "local/ur5hrc_report"
+
+
+def _manifest(root: Path) -> dict | None:
+    path = root / "meta" / "ur5hrc_recording.json"
+    return json.loads(path.read_text()) if path.is_file() else None
+
+
+def stage_record(runner: Runner, size: RunSize, out: Path) -> Path:
+    root = out / "data"
+    wanted = size.episodes_per_task * len(TASKS)
+    manifest = _manifest(root)
+    have = len(manifest["episodes"]) if manifest else 0
+    if have >= wanted:
+        return root
+    args = ["ur5hrc-record", "--task", *TASKS, "--episodes", str(wanted - have), "--root", str(root),
+            "--repo-id", REPO_ID, "--human-profile", "mixed", "--seed", str(size.record_seed),
+            "--image-size", str(size.image_size), "--video" if size.video else "--no-video"]
+    if root.exists():
+        args.append("--resume")
+    runner.run("record", args)
+    return root
+
+
+def stage_train(runner: Runner, size: RunSize, out: Path, root: Path, method: str, device: str) -> Path:
+    run_dir = out / "train" / slug(method)
+    checkpoint = run_dir / "checkpoints" / "last" / "pretrained_model"
+    if (checkpoint / "model.safetensors").is_file():
+        return checkpoint
+    if run_dir.exists():
+        shutil.rmtree(run_dir)  # an unfinished run without a checkpoint: lerobot-train wants a new dir
+    runner.run(f"train_{slug(method)}", [
+        "lerobot-train", *size.train_flags(method), f"--dataset.repo_id={REPO_ID}", f"--dataset.root={root}",
+        "--dataset.use_imagenet_stats=false", f"--output_dir={run_dir}", f"--steps={size.train_steps}",
+        f"--batch_size={size.batch_size}", "--num_workers=0" if device == "cpu" else "--num_workers=4",
+        f"--save_freq={size.train_steps}", f"--log_freq={max(1, size.train_steps // 30)}",
+        "--policy.push_to_hub=false", f"--policy.device={device}", "--wandb.enable=false", "--seed=1000",
+    ])
+    return checkpoint
+
+
+def stage_eval(runner: Runner, size: RunSize, out: Path, checkpoint: Path, method: str, device: str) -> dict:
+    """{task: success %} of one trained method, from lerobot-eval's eval_info.json."""
+    success = {}
+    for task in TASKS:
+        eval_dir = out / "eval" / slug(method) / task
+        info_path = eval_dir / "eval_info.json"
+        if not info_path.is_file():
+            if eval_dir.exists():
+                shutil.rmtree(eval_dir)
+            runner.run(f"eval_{slug(method)}_{task}", [
+                "lerobot-eval", f"--policy.path={checkpoint}", "--env.type=ur5_hrc", f"--env.task={task}",
+                f"--env.image_size={size.image_size}", f"--eval.n_episodes={size.eval_episodes}",
+                "--eval.batch_size=1", "--eval.use_async_envs=false", f"--policy.device={device}",
+                f"--seed={size.eval_seed}", f"--output_dir={eval_dir}",
+            ])
+        success[task] = json.loads(info_path.read_text())["overall"]["pc_success"]
+    return success
+
+
+def stage_methods(runner: Runner, size: RunSize, out: Path, root: Path, device: str) -> tuple[dict, dict]:
+    """Train and evaluate every method of the run: ({method: checkpoint}, {method: {task: success %}})."""
+    checkpoints, success = {}, {}
+    for method in tqdm(size.methods, desc="methods", unit="method", leave=False):
+        checkpoints[method] = stage_train(runner, size, out, root, method, device)
+        success[method] = stage_eval(runner, size, out, checkpoints[method], method, device)
+    return checkpoints, success
+
+
+def stage_intent(runner: Runner, size: RunSize, out: Path, root: Path, checkpoint: Path, device: str) -> dict:
+    result_path = out / "intent.json"
+    if result_path.is_file():
+        return json.loads(result_path.read_text())
+    from ..baselines import ALL_BASELINES
+    from .hie import HIEPredictor
+    from .intent_data import load_intent_set, split
+    from .intent_eval import evaluate, predict
+
+    start = time.time()
+    data = load_intent_set(root)
+    train, test = split(data, 0.2, seed=0)
+    predictors = {"IDAGC (HIE)": HIEPredictor(checkpoint, REPO_ID, root, device)}
+    for name, cls in ALL_BASELINES.items():
+        predictors[name] = cls(epochs=size.intent_epochs) if name != "constant_velocity" else cls()
+    rows = evaluate(predictors, train, test)
+    example = _intent_example(test, predictors, predict)
+    runner.note("intent", f"in-process: Table II on {root} (80/20 episode split, seed 0)", time.time() - start)
+    result = {"rows": rows, "train_frames": len(train), "test_frames": len(test), "example": example}
+    result_path.write_text(json.dumps(result, indent=1) + "\n")
+    return result
+
+
+def _intent_example(test, predictors: dict, predict) -> dict:
+    """The first test frame right after an intent change (else the first physical one), for Fig. 4d."""
+    candidates = np.flatnonzero(test.after_change) if test.after_change.any() else np.flatnonzero(test.mode == 2)
+    i = int(candidates[0]) if len(candidates) else 0
+    one = test.subset(np.array([i]))
+    return {
+        "row": int(test.index[i]), "episode": int(test.episode[i]),
+        "history": test.X[i, :, :3].tolist(), "true": test.Y[i, :, :3].tolist(),
+        "predictions": {name: predict(p, one)[0][0, :, :3].tolist() for name, p in predictors.items()},
+    }
+
+
+def _fmt(v) -> str:
+    return f"{v:.2f}" if isinstance(v, float) else str(v)
+
+
+def _table(rows: list[dict], columns: list[str]) -> str:
+    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+    lines += ["| " + " | ".join(_fmt(r.get(c, "")) for c in columns) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, success: dict, intent: dict) -> Path:
+    from .intent_eval import ratio_to_best_baseline
+
+    report_dir.mkdir(parents=True, exist_ok=True)
+    manifest = _manifest(root) or {"episodes": []}
+    train_log = out / "logs" / "train_idagc.log"
+    train_rows = parse_train_log(train_log) if train_log.is_file() else []
+    if train_rows:
+        plots.loss_curve(train_rows, report_dir / "train_loss.png")
+    plots.success_bars(success, report_dir / "success.png")
+    ex = intent["example"]
+    plots.intent_around_change(
+        np.array(ex["true"]), {k: np.array(v) for k, v in ex["predictions"].items()}, np.array(ex["history"]),
+        report_dir / "intent_example.png", f"test episode {ex['episode']}, dataset row {ex['row']}")
+
+    episodes = manifest["episodes"]
+    per_task = {}
+    for e in episodes:
+        per_task.setdefault(e["task"], []).append(e)
+    dataset_rows = [{"task": t, "episodes": len(es), "frames": sum(e["frames"] for e in es),
+                     "profiles": ", ".join(sorted({e["human_profile"] for e in es}))} for t, es in per_task.items()]
+    metric_cols = ["method", "slice", "frames", "e_avg_mm", "e_max_mm", "ade_0.1s_mm", "fde_0.1s_mm", "ade_0.5s_mm",
+                   "fde_0.5s_mm", "ade_1s_mm", "fde_1s_mm", "min_ade_1s_mm"]
+    main_slices = [r for r in intent["rows"] if r["slice"] in ("all", "after intent change")]
+    profile_rows = [r for r in intent["rows"] if r["slice"].startswith("profile")]
+    ratios = ratio_to_best_baseline(intent["rows"], "IDAGC (HIE)")
+    commands = json.loads((out / "commands.json").read_text()) if (out / "commands.json").is_file() else []
+    last_loss = train_rows[-1] if train_rows else {}
+
+    text = f"""# IDAGC report ({size.name} run)
+
+Written by `idagc-report --size {size.name}` on {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}.
+Outputs and logs: `{out}`. Every number below comes from the commands listed at the end.
+
+## Dataset
+
+`ur5hrc-record`, mixed human profiles, seeds from {size.record_seed}, {size.image_size} px cameras.
+
+{_table(dataset_rows, ["task", "episodes", "frames", "profiles"])}
+
+## Training
+
+`lerobot-train --policy.type=idagc`, {size.train_steps} steps, batch {size.batch_size}.
+Last logged: {", ".join(f"{k} {v:.4g}" for k, v in last_loss.items() if k != "step")} at step {last_loss.get("step", "-")}.
+
+![losses](train_loss.png)
+
+## Task success (`lerobot-eval`, {size.eval_episodes} episodes per task, seeds from {size.eval_seed}, in %)
+
+Every method trained with the same data, steps and batch size.
+
+{_table([{"method": m, **{t.removesuffix("-v0"): v for t, v in s.items()}} for m, s in success.items()],
+         ["method", *(t.removesuffix("-v0") for t in TASKS)])}
+
+![success](success.png)
+
+## Intent estimation (the paper's Table II)
+
+Frames of the held-out 20% of episodes ({intent["test_frames"]} test, {intent["train_frames"]} train).
+Errors in mm: e_avg / e_max over every valid future step (100 Hz, 1 s horizon); ADE/FDE at 0.1, 0.5, 1.0 s;
+minADE over 20 samples where the method samples. "after intent change": frames within 1 s after the scripted
+human changed intent.
+
+{_table(main_slices, metric_cols)}
+
+HIE e_avg / best baseline e_avg: {", ".join(f"{k}: {v:.2f}" for k, v in sorted(ratios.items()))}
+(goals: <= 0.33 overall, <= 0.13 after intent changes).
+
+Per human profile:
+
+{_table(profile_rows, ["method", "slice", "frames", "e_avg_mm", "e_max_mm", "ade_1s_mm", "fde_1s_mm"])}
+
+![intent example](intent_example.png)
+
+## Commands
+
+{_table(commands, ["stage", "seconds", "exit_code", "command"])}
+"""
+    path = report_dir / "index.md"
+    path.write_text(text)
+    return path
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="idagc-report", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--size", choices=sorted(SIZES), default="full", help="run size (default: full)")
+    parser.add_argument("--quick", action="store_const", const="quick", dest="size", help="same as --size quick")
+    parser.add_argument("--out", type=Path, default=None, help="work directory (default: outputs/report-<size>)")
+    parser.add_argument("--report-dir", type=Path, default=Path("report"), help="where index.md and PNGs go")
+    parser.add_argument("--device", default="cpu", help="torch device for training and evaluation")
+    parser.add_argument("--fresh", action="store_true", help="delete the work directory first")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    size = SIZES[args.size]
+    out = args.out or Path("outputs") / f"report-{size.name}"
+    if args.fresh and out.exists():
+        shutil.rmtree(out)
+    runner = Runner(out)
+    with tqdm(total=4, desc="idagc-report", unit="stage") as bar:
+
+        def stage(name, fn, *fn_args):
+            bar.set_postfix_str(name)
+            result = fn(*fn_args)
+            bar.update()
+            return result
+
+        try:
+            root = stage("record", stage_record, runner, size, out)
+            checkpoints, success = stage("train + eval", stage_methods, runner, size, out, root, args.device)
+            intent = stage("intent", stage_intent, runner, size, out, root, checkpoints["IDAGC"], args.device)
+            path = stage("write", write_report, args.report_dir, out, size, root, success, intent)
+        except StageFailed as err:
+            print(f"idagc-report: {err}", file=sys.stderr)
+            return 1
+    print(f"report written to {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
