@@ -75,6 +75,7 @@ class IDAGCConfig(PreTrainedConfig):
     # Vision: ResNet-18 stem + layer1 + layer2, FiLM after each residual block, GroupNorm,
     # spatial softmax; one encoder shared by all views.
     image_resize: int | None = None  # square side to resize views to; None keeps the dataset's size
+    use_film: bool = True  # FiLM-condition the views on the task (false: the BAKU-less ablation)
     vision_norm_groups: int = 16
     spatial_softmax_keypoints: int = 32
     # Optional local torchvision-format ResNet-18 state dict (no ImageNet download exists offline).
@@ -107,6 +108,8 @@ class IDAGCConfig(PreTrainedConfig):
     intent_dim_feedforward: int = 512
     latent_dim: int = 32
     kl_free_bits: float = 2.0  # AgentFormer's min clip on the per-sample KL (nats)
+    # Future positions are predicted as displacements from the newest tracked position, in units of this (m).
+    intent_position_scale: float = 0.05
     obs_window: int = 50  # T_obs
     future_window: int = 100  # T_fut
 
@@ -170,9 +173,7 @@ class IDAGCConfig(PreTrainedConfig):
         if self.use_force:
             self._require(self.force_key, "use_force")
         if self.use_intent:
-            self._require(self.motion_key, "use_intent")
-            if self.use_human_track:
-                self._require(self.human_key, "use_human_track")
+            self._require(self.intent_track_key, "use_human_track" if self.use_human_track else "use_intent")
         windows = ((self.force_key, "use_force"), (self.motion_key, "use_intent"), (self.human_key, "use_human_track"))
         for key, switch in windows:
             ft = self.input_features.get(key)
@@ -180,6 +181,11 @@ class IDAGCConfig(PreTrainedConfig):
                 raise ValueError(f"'{key}' must have shape ({self.obs_window}, 6) (obs_window), got {ft.shape}.")
         if self.action_feature is None or self.action_feature.type is not FeatureType.ACTION:
             raise ValueError("IDAGC needs an 'action' output feature.")
+
+    @property
+    def intent_track_key(self) -> str:
+        """The window the HIE reads x, xdot from: the hand track, else the EE motion."""
+        return self.human_key if self.use_human_track else self.motion_key
 
     @property
     def camera_keys(self) -> list[str]:

@@ -36,7 +36,7 @@ class IntentOutput:
     z: Tensor  # (B, L) the latent the trunk receives
     prior: DiagonalGaussian
     posterior: DiagonalGaussian | None  # None when no future label was given
-    future: Tensor | None  # (B, T_fut, 6) decoded future x, xdot (normalized units); None if not decoded
+    future: Tensor | None  # (B, T_fut, 6) decoded future x, xdot (intent-frame units); None if not decoded
 
 
 def _encoder_layers(dim: int, heads: int, ff: int, dropout: float, n: int) -> nn.TransformerEncoder:

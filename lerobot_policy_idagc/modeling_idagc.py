@@ -20,8 +20,9 @@ class IDAGCPolicy(PreTrainedPolicy):
     """Intent-driven adaptive generalized collaboration policy (IDAGC).
 
     Loss = alpha * KL(q(Z|X,Y) || p(Z|X)) + beta * recon(Y) + gamma * BC + mode_weight * CE(mode).
-    The intent label Y is normalized here with the dataset's `intent.future` stats (kept
-    as buffers so a saved policy carries them); `predict_intent` returns metres and m/s.
+    The intent label Y reaches the network in metres and m/s; the network's IntentFrame
+    (buffers saved with the policy) maps it to the HIE's anchored units, and
+    `predict_intent` maps samples back to metres and m/s.
     """
 
     config_class = IDAGCConfig
@@ -31,25 +32,11 @@ class IDAGCPolicy(PreTrainedPolicy):
         super().__init__(config)
         config.validate_features()
         self.config = config
-        self.network = IDAGCNetwork(config)
-        mean, std = self._future_stats(dataset_stats)
-        self.register_buffer("future_mean", mean)
-        self.register_buffer("future_std", std)
+        self.network = IDAGCNetwork(config, dataset_stats)
         self._warned: set[str] = set()
         self.ensembler = (TemporalEnsembler(config.temporal_ensemble_coeff, config.chunk_size)
                           if config.temporal_ensemble_coeff is not None else None)
         self.reset()
-
-    def _future_stats(self, dataset_stats: dict | None) -> tuple[Tensor, Tensor]:
-        """Stats of the future label, else of the hand window it continues; identity before loading."""
-        cfg = self.config
-        for key in (cfg.future_key, cfg.human_key, cfg.motion_key):
-            stats = (dataset_stats or {}).get(key)
-            if stats is not None and "mean" in stats and "std" in stats:
-                mean = torch.as_tensor(stats["mean"], dtype=torch.float32).reshape(-1)[-6:]
-                std = torch.as_tensor(stats["std"], dtype=torch.float32).reshape(-1)[-6:]
-                return mean, std.clamp_min(1e-6)
-        return torch.zeros(6), torch.ones(6)
 
     def get_optim_params(self) -> list:
         return [p for p in self.parameters() if p.requires_grad]
@@ -66,12 +53,12 @@ class IDAGCPolicy(PreTrainedPolicy):
             logger.warning(message)
 
     def _labels(self, batch: dict[str, Tensor]) -> tuple[Tensor | None, Tensor | None, Tensor | None]:
-        """(future normalized (B, T, 6), future mask (B, T), mode (B,)), each None when absent."""
+        """(future in metres, m/s (B, T, 6), future mask (B, T), mode (B,)), each None when absent."""
         cfg = self.config
         future = mask = mode = None
         if cfg.use_intent:
             if cfg.future_key in batch:
-                future = (batch[cfg.future_key].float() - self.future_mean) / self.future_std
+                future = batch[cfg.future_key].float()
                 mask = batch.get(cfg.future_mask_key)
                 mask = torch.ones(future.shape[:2], device=future.device) if mask is None else mask.float()
             else:
@@ -100,7 +87,7 @@ class IDAGCPolicy(PreTrainedPolicy):
 
         if out.intent is not None and out.intent.posterior is not None:
             kl = out.intent.posterior.kl_to(out.intent.prior)  # (B,)
-            err = F.mse_loss(out.intent.future, future, reduction="none").mean(-1)  # (B, T_fut)
+            err = F.mse_loss(out.intent.future, out.intent_target, reduction="none").mean(-1)  # (B, T_fut)
             recon = (err * future_mask).sum(1) / future_mask.sum(1).clamp_min(1)
             per_sample = per_sample + cfg.alpha * kl.clamp_min(cfg.kl_free_bits) + cfg.beta * recon
             info.update(kl=kl.mean().item(), recon=recon.mean().item())
@@ -152,6 +139,6 @@ class IDAGCPolicy(PreTrainedPolicy):
             raise RuntimeError("predict_intent needs the intent encoder (use_intent=true).")
         if n_samples < 1:
             raise ValueError(f"n_samples must be >= 1, got {n_samples}.")
-        past = self.network.intent_input(batch, self.predict_mode(batch) if mode is None else mode.reshape(-1))
-        futures = self.network.intent.sample_futures(past, n_samples)
-        return futures * self.future_std + self.future_mean
+        past, anchor = self.network.intent_input(batch, self.predict_mode(batch) if mode is None else mode.reshape(-1))
+        futures = self.network.intent.sample_futures(past, n_samples)  # (B, K, T_fut, 6), intent frame
+        return self.network.intent_frame.decode_future(futures, anchor.unsqueeze(1))

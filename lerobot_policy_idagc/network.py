@@ -23,6 +23,7 @@ from .encoders.state import StateEncoder
 from .encoders.vision import FiLMResNetEncoder
 from .heads import ActionHead, ModeHead
 from .intent import HumanIntentEncoder, IntentOutput
+from .intent_frame import IntentFrame
 from .mode_gating import gated_intent_input
 from .trunk import CausalTransformer
 
@@ -36,16 +37,17 @@ class NetworkOutput:
     mode_logits: Tensor | None  # (B, NUM_MODES)
     gating_mode: Tensor | None  # (B,) the mode that selected the HIE input
     intent: IntentOutput | None
+    intent_target: Tensor | None = None  # (B, T_fut, 6) the label in the intent frame, when one was given
 
 
 class IDAGCNetwork(nn.Module):
-    def __init__(self, config: IDAGCConfig):
+    def __init__(self, config: IDAGCConfig, dataset_stats: dict | None = None):
         super().__init__()
         self.config = config
         d = config.dim_model
         self.text = TextEncoder(config.text_embedding_dim, d) if config.use_language else None
         self.vision = FiLMResNetEncoder(d, d, config.vision_norm_groups, config.spatial_softmax_keypoints,
-                                        config.image_resize, config.vision_weights_path)
+                                        config.image_resize, config.vision_weights_path, config.use_film)
         self.state = (StateEncoder(config.input_features[config.state_key].shape[0], d)
                       if config.use_state else None)
         self.force = (ForceEncoder(d, config.force_causal_conv, config.force_spectrogram, config.force_conv_channels,
@@ -63,9 +65,11 @@ class IDAGCNetwork(nn.Module):
                 past_layers=config.intent_past_layers, future_layers=config.intent_future_layers,
                 decoder_layers=config.intent_decoder_layers, latent_dim=config.latent_dim, dropout=config.dropout,
             )
+            self.intent_frame = IntentFrame(dataset_stats, config.intent_track_key, config.future_key,
+                                            config.intent_position_scale)
             self.z_token = nn.Linear(config.latent_dim, d)
         else:
-            self.intent = None
+            self.intent = self.intent_frame = None
         self.action_token = nn.Parameter(torch.randn(1, 1, d) * 0.02)
         self.trunk = CausalTransformer(d, config.n_heads, config.n_layers, config.dim_feedforward, config.dropout,
                                        max_tokens=num_obs_tokens + int(config.use_intent) + 1)
@@ -94,14 +98,11 @@ class IDAGCNetwork(nn.Module):
             tokens.append(self.force(batch[cfg.force_key]))
         return torch.stack(tokens, dim=1)
 
-    def intent_input(self, batch: dict[str, Tensor], mode: Tensor) -> Tensor:
+    def intent_input(self, batch: dict[str, Tensor], mode: Tensor) -> tuple[Tensor, Tensor]:
+        """(HIE past input X in the intent frame (B, T_obs, 12), anchor position in metres (B, 3))."""
         cfg = self.config
-        return gated_intent_input(
-            mode,
-            batch[cfg.motion_key],
-            batch[cfg.human_key] if cfg.use_human_track else None,
-            batch[cfg.force_key] if cfg.use_force else None,
-        )
+        past = gated_intent_input(mode, batch[cfg.intent_track_key], batch[cfg.force_key] if cfg.use_force else None)
+        return self.intent_frame.past(past), self.intent_frame.anchor(past)
 
     def gating_mode(self, mode_logits: Tensor | None, mode_override: Tensor | None, batch_size: int,
                     device: torch.device) -> Tensor:
@@ -113,17 +114,21 @@ class IDAGCNetwork(nn.Module):
 
     def forward(self, batch: dict[str, Tensor], mode_override: Tensor | None = None, future: Tensor | None = None,
                 future_mask: Tensor | None = None, sample_z: bool = True) -> NetworkOutput:
-        """mode_override (B,) gates the HIE instead of the mode head (teacher forcing in training)."""
+        """mode_override (B,) gates the HIE instead of the mode head (teacher forcing in training).
+
+        `future` is the label in metres and m/s; `intent.future` of the output is in the intent frame.
+        """
         obs_tokens = self.encode_observation(batch)
         mode_logits = self.mode_head(obs_tokens) if self.mode_head is not None else None
         tokens = [obs_tokens]
-        intent = mode = None
+        intent = mode = target = None
         if self.intent is not None:
             mode = self.gating_mode(mode_logits, mode_override, obs_tokens.shape[0], obs_tokens.device)
+            past, anchor = self.intent_input(batch, mode)
+            target = None if future is None else self.intent_frame.encode_future(future, anchor)
             # The decoded trajectory only feeds the reconstruction loss: skip it when there is no label.
-            intent = self.intent(self.intent_input(batch, mode), future, future_mask, sample=sample_z,
-                                 decode=future is not None)
+            intent = self.intent(past, target, future_mask, sample=sample_z, decode=future is not None)
             tokens.append(self.z_token(intent.z).unsqueeze(1))
         tokens.append(self.action_token.expand(obs_tokens.shape[0], -1, -1))
         features = self.trunk(torch.cat(tokens, dim=1))
-        return NetworkOutput(self.action_head(features[:, -1]), mode_logits, mode, intent)
+        return NetworkOutput(self.action_head(features[:, -1]), mode_logits, mode, intent, target)

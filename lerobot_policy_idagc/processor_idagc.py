@@ -88,9 +88,7 @@ def required_stat_keys(config: IDAGCConfig) -> list[str]:
     if config.use_force:
         keys.append(config.force_key)
     if config.use_intent:
-        keys.append(config.motion_key)
-        if config.use_human_track:
-            keys.append(config.human_key)
+        keys.append(config.intent_track_key)
     return keys
 
 

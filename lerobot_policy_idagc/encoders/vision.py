@@ -45,6 +45,7 @@ class FiLMResNetEncoder(nn.Module):
         num_keypoints: int = 32,
         image_resize: int | None = None,
         weights_path: str | None = None,
+        film: bool = True,
     ):
         super().__init__()
         net = resnet18(weights=None, norm_layer=lambda channels: nn.GroupNorm(norm_groups, channels))
@@ -53,7 +54,8 @@ class FiLMResNetEncoder(nn.Module):
         self.stem = nn.Sequential(net.conv1, net.bn1, net.relu, net.maxpool)
         self.blocks = nn.ModuleList([*net.layer1, *net.layer2])
         # One (gamma, beta) generator per residual block: h = (1 + gamma) * h + beta.
-        self.films = nn.ModuleList([nn.Linear(cond_dim, 2 * block.conv2.out_channels) for block in self.blocks])
+        self.films = (nn.ModuleList([nn.Linear(cond_dim, 2 * block.conv2.out_channels) for block in self.blocks])
+                      if film else None)
         self.pool = SpatialSoftmax(self.blocks[-1].conv2.out_channels, num_keypoints)
         self.project = nn.Linear(2 * num_keypoints, out_dim)
         self.image_resize = image_resize
@@ -64,10 +66,10 @@ class FiLMResNetEncoder(nn.Module):
         # NHWC activations are oneDNN's fast layout on CPU. The weights stay contiguous:
         # safetensors refuses to save channels-last tensors (weights and optimizer state).
         h = self.stem(images.contiguous(memory_format=torch.channels_last))
-        for block, film in zip(self.blocks, self.films, strict=True):
+        for i, block in enumerate(self.blocks):
             h = block(h)
-            if condition is not None:
-                gamma, beta = film(condition).chunk(2, dim=-1)  # (B, C) each
+            if self.films is not None and condition is not None:
+                gamma, beta = self.films[i](condition).chunk(2, dim=-1)  # (B, C) each
                 h = (1 + gamma[..., None, None]) * h + beta[..., None, None]
         return self.project(self.pool(h))
 

@@ -32,10 +32,10 @@ STEP_DT = 0.1  # s, one policy step (10 Hz)
 FORCE_WINDOW = 5
 # Measured forces below this (N) are treated as zero (soft deadband), so noise at rest does not drift the arm.
 FORCE_DEADBAND = 0.5
-# Admittance stiffness (N/m): 1 cm of set-point offset per 8 N. The impedance controller then pushes with
-# about 1500 / 800 ~ 1.9x the human's force; a stiffer k_adm makes the arm heavier to guide, a softer one
-# makes the 10 Hz loop ring against the stiffest (aggressive, 700 N/m) human.
-ADMITTANCE_STIFFNESS = 800.0
+# Admittance stiffness (N/m): 1 cm of set-point offset per 3 N, so the robot adds about K / k_adm = 5x the
+# human's push. Picked on seeds 100000-100003 of every profile (200, 300, 400 N/m gave mean theta 69-90 deg);
+# softer makes the oscillatory human's tremor drag it along (negative W), stiffer makes the arm heavier.
+ADMITTANCE_STIFFNESS = 300.0
 _GAINS = ImpedanceGains()
 # s: velocity lead of the set-point. D / K cancels the controller's damping force; half a step more
 # because the arm moves on while the 10 Hz set-point is held, which would otherwise brake it again.

@@ -28,6 +28,11 @@ def test_film_changes_view_features_when_the_text_changes():
     assert a.shape == (2, 16)
     assert torch.equal(a, a_again)
     assert (a - b).abs().max() > 1e-4
+    # The no-FiLM ablation has no conditioning layers and ignores the text.
+    plain = FiLMResNetEncoder(out_dim=16, cond_dim=8, num_keypoints=4, image_resize=32, film=False).eval()
+    assert plain.films is None
+    with torch.no_grad():
+        assert torch.equal(plain(images, text_a), plain(images, text_b))
 
 
 def test_trunk_mask_keeps_earlier_outputs_blind_to_later_tokens():
@@ -150,18 +155,36 @@ def test_ensembler_online_equals_offline_weighted_average(coeff):
     torch.testing.assert_close(ensembler.update(chunks[3]), chunks[3][:, 0])
 
 
-def test_mode_gating_picks_force_in_physical_and_the_hand_otherwise():
-    motion, human, force = torch.randn(3, 50, 6), torch.randn(3, 50, 6), torch.randn(3, 50, 6)
+def test_mode_gating_adds_force_in_physical_interaction_only():
+    track, force = torch.randn(3, 50, 6), torch.randn(3, 50, 6)
     mode = torch.tensor([MODE_PHYSICAL, MODE_REMOTE, MODE_AUTONOMOUS])
-    x = gated_intent_input(mode, motion, human, force)
+    x = gated_intent_input(mode, track, force)
     assert x.shape == (3, 50, 12)
-    torch.testing.assert_close(x[0], torch.cat([motion[0], force[0]], -1))
-    torch.testing.assert_close(x[1], torch.cat([human[1], torch.zeros(50, 6)], -1))
-    torch.testing.assert_close(x[2], torch.cat([human[2], torch.zeros(50, 6)], -1))
-    # without a hand track the remote input falls back to the EE motion; without force the slot stays zero
-    x = gated_intent_input(mode, motion, None, None)
-    torch.testing.assert_close(x[1, :, :6], motion[1])
-    assert not x[:, :, 6:].any()
+    torch.testing.assert_close(x[0], torch.cat([track[0], force[0]], -1))
+    torch.testing.assert_close(x[1], torch.cat([track[1], torch.zeros(50, 6)], -1))
+    torch.testing.assert_close(x[2], torch.cat([track[2], torch.zeros(50, 6)], -1))
+    assert not gated_intent_input(mode, track, None)[:, :, 6:].any()  # without force the slot stays zero
+
+
+def test_intent_frame_round_trip_and_translation_invariance():
+    from lerobot_policy_idagc.intent_frame import IntentFrame
+
+    stats = {"observation.human": {"mean": [0.4, 0.1, 0.3, 0, 0, 0], "std": [0.1, 0.2, 0.05, 0.3, 0.3, 0.3]},
+             "intent.future": {"mean": [0.4, 0.1, 0.3, 0.01, 0, 0], "std": [0.1, 0.2, 0.05, 0.2, 0.2, 0.1]}}
+    frame = IntentFrame(stats, "observation.human", "intent.future", position_scale=0.05)
+    past = torch.randn(2, 50, 12)
+    anchor = frame.anchor(past)
+    future = torch.randn(2, 100, 6)
+    torch.testing.assert_close(frame.decode_future(frame.encode_future(future, anchor), anchor), future)
+    # Moving the whole past by 0.3 m along x changes neither the HIE input nor the encoded relative future.
+    shifted = past.clone()
+    shifted[..., 0] += 0.3 / 0.1
+    moved = future.clone()
+    moved[..., 0] += 0.3
+    torch.testing.assert_close(frame.past(shifted), frame.past(past))
+    torch.testing.assert_close(frame.encode_future(moved, frame.anchor(shifted)), frame.encode_future(future, anchor))
+    with pytest.raises(ValueError, match="position_scale"):
+        IntentFrame(stats, "observation.human", "intent.future", position_scale=0.0)
 
 
 def test_vision_encoder_loads_a_local_torchvision_weights_file(tmp_path):

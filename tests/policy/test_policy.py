@@ -54,7 +54,8 @@ def test_save_then_load_gives_bit_identical_actions(synthetic_dataset_root, buil
 
     loaded = IDAGCPolicy.from_pretrained(tmp_path)
     loaded_pre, loaded_post = make_pre_post_processors(loaded.config, pretrained_path=str(tmp_path))
-    torch.testing.assert_close(loaded.future_std, policy.future_std, rtol=0, atol=0)
+    torch.testing.assert_close(loaded.network.intent_frame.track_std, policy.network.intent_frame.track_std,
+                               rtol=0, atol=0)
     policy.reset()
     loaded.reset()
     for _ in range(4):  # several ensembled steps
