@@ -2,15 +2,18 @@
 
 import logging
 from collections import deque
+from pathlib import Path
 
 import torch
 import torch.nn.functional as F
+from huggingface_hub.errors import HfHubHTTPError
 from lerobot.policies.pretrained import PreTrainedPolicy
 from lerobot.utils.constants import ACTION
 from torch import Tensor
 
 from .configuration_idagc import IDAGCConfig
 from .ensembling import TemporalEnsembler
+from .model_card import idagc_model_card
 from .network import IDAGCNetwork
 
 logger = logging.getLogger(__name__)
@@ -37,6 +40,22 @@ class IDAGCPolicy(PreTrainedPolicy):
         self.ensembler = (TemporalEnsembler(config.temporal_ensemble_coeff, config.chunk_size)
                           if config.temporal_ensemble_coeff is not None else None)
         self.reset()
+
+    def generate_model_card(self, dataset_repo_id, model_type, license, tags, cfg=None, dataset_meta=None):
+        return idagc_model_card(self.config, dataset_repo_id, license, tags, cfg, dataset_meta)
+
+    def push_model_to_hub(self, cfg, *args, **kwargs):
+        """LeRobot's push, with an error that says where the (intact) local checkpoint is and how to retry."""
+        try:
+            return super().push_model_to_hub(cfg, *args, **kwargs)
+        except HfHubHTTPError as err:
+            local = Path(cfg.output_dir) / "checkpoints" / "last" / "pretrained_model"
+            status = getattr(err.response, "status_code", "?")
+            raise RuntimeError(
+                f"Pushing the IDAGC policy to '{self.config.repo_id}' failed (HTTP {status}). "
+                f"The trained policy is saved locally in {local}; retry the upload with "
+                f"`hf upload {self.config.repo_id} {local} --repo-type model`."
+            ) from err
 
     def get_optim_params(self) -> list:
         return [p for p in self.parameters() if p.requires_grad]

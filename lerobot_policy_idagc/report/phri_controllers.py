@@ -104,7 +104,8 @@ class RoleSwitchingController:
                  hold_time: float = SWITCH_HOLD_TIME, speed: float = LEADER_SPEED,
                  admittance: AdmittanceController | None = None):
         if switch_force <= 0 or hold_time < 0 or speed <= 0:
-            raise ValueError(f"need switch_force > 0, hold_time >= 0, speed > 0; got {switch_force}, {hold_time}, {speed}")
+            raise ValueError(f"need switch_force > 0, hold_time >= 0, speed > 0; "
+                             f"got {switch_force}, {hold_time}, {speed}")
         self.switch_force, self.speed = switch_force, speed
         self.hold_steps = int(round(hold_time / STEP_DT))
         self.follower = admittance or AdmittanceController()

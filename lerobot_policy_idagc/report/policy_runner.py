@@ -1,9 +1,10 @@
 """Run a saved LeRobot policy checkpoint in-process, one simulator observation at a time.
 
 The same chain as `lerobot-eval` (lerobot/scripts/lerobot_eval.py, `rollout`):
-env observation, batched as a one-env vector env would -> `preprocess_observation` -> add `task` -> the env's processors
-(identity for `ur5_hrc`) -> the checkpoint's saved preprocessor ->
-`policy.select_action` -> saved postprocessor -> env postprocessor -> action.
+env observation, batched as a one-env vector env would -> `preprocess_observation`
+-> add `task` -> the env's processors (identity for `ur5_hrc`) -> the
+checkpoint's saved preprocessor -> `policy.select_action` -> saved postprocessor
+-> env postprocessor -> action.
 Call `reset()` at every episode start: it clears the policy's action queue and
 temporal ensembler, as `rollout` does.
 """
@@ -14,17 +15,16 @@ from pathlib import Path
 
 import numpy as np
 import torch
+from lerobot.configs.policies import PreTrainedConfig
+from lerobot.envs.utils import preprocess_observation
+from lerobot.policies.factory import get_policy_class, make_pre_post_processors
+from lerobot.utils.import_utils import register_third_party_plugins
+
+from lerobot_env_ur5hrc.lerobot_config import UR5HRCEnvConfig
 
 
 class PolicyRunner:
     def __init__(self, checkpoint: str | Path, device: str = "cpu"):
-        from lerobot.configs.policies import PreTrainedConfig
-        from lerobot.envs.utils import preprocess_observation
-        from lerobot.policies.factory import get_policy_class, make_pre_post_processors
-        from lerobot.utils.import_utils import register_third_party_plugins
-
-        from lerobot_env_ur5hrc.lerobot_config import UR5HRCEnvConfig
-
         checkpoint = Path(checkpoint)
         if not (checkpoint / "config.json").is_file():
             raise FileNotFoundError(f"{checkpoint} is not a saved policy (no config.json): pass a "
@@ -40,7 +40,6 @@ class PolicyRunner:
         )
         self.env_preprocessor, self.env_postprocessor = UR5HRCEnvConfig(
             image_size=self.image_size or 128, render_cameras=self.needs_cameras).get_env_processors()
-        self._preprocess_observation = preprocess_observation
 
     @property
     def needs_cameras(self) -> bool:
@@ -49,7 +48,8 @@ class PolicyRunner:
     @property
     def image_size(self) -> int | None:
         """The square camera size the policy was trained on (None without cameras)."""
-        shapes = {tuple(f.shape[-2:]) for k, f in self.config.input_features.items() if k.startswith("observation.images.")}
+        features = self.config.input_features
+        shapes = {tuple(f.shape[-2:]) for k, f in features.items() if k.startswith("observation.images.")}
         if not shapes:
             return None
         if len(shapes) != 1 or len(set(next(iter(shapes)))) != 1:
@@ -66,7 +66,7 @@ class PolicyRunner:
         if missing:
             raise ValueError(f"the policy needs {missing}, the observation has keys {sorted(observation)} "
                              "(make the env with render_cameras=True and the policy's image_size?)")
-        batch = self._preprocess_observation(_as_batch_of_one(observation))
+        batch = preprocess_observation(_as_batch_of_one(observation))
         batch["task"] = [task]
         batch = self.preprocessor(self.env_preprocessor(batch))
         action = self.postprocessor(self.policy.select_action(batch))

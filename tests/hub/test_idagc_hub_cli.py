@@ -97,7 +97,8 @@ def test_train_from_hub_dataset_push_policy_and_load_it_back_with_identical_acti
     hub_copy = Path(snapshot_download("user/idagc_tiny", cache_dir=tmp_path / "cache"))
     assert (hub_copy / "model.safetensors").read_bytes() == (local_model / "model.safetensors").read_bytes()
     card = (hub_copy / "README.md").read_text()
-    assert "idagc" in card and repo_id in card
+    assert "# IDAGC policy: user/idagc_tiny" in card and repo_id in card
+    assert "human intent encoder" in card and "`observation.force`" in card and "lerobot-eval --policy.path=user/idagc_tiny" in card
     dataset_card = Path(hf_hub_download(repo_id, "README.md", repo_type="dataset", cache_dir=tmp_path / "cache"))
     assert "PHRIObstacle-v0" in dataset_card.read_text()  # the recorder's card went up with the data
 
@@ -116,6 +117,9 @@ def test_a_push_refused_with_500_fails_clearly_and_keeps_the_local_checkpoint(hu
 
     assert result.returncode != 0
     assert "500" in result.stderr and "HfHubHTTPError" in result.stderr
+    # The error names the intact local checkpoint and how to retry the upload.
+    assert f"saved locally in {output_dir / 'checkpoints' / 'last' / 'pretrained_model'}" in result.stderr
+    assert "hf upload user/refused" in result.stderr
     assert hub.token not in result.stdout + result.stderr
     local_model = output_dir / "checkpoints" / "last" / "pretrained_model"
     for name in ("config.json", "model.safetensors", "train_config.json", "policy_preprocessor.json"):
