@@ -81,6 +81,7 @@ def stage_eval(runner: Runner, size: RunSize, out: Path, checkpoint: Path, metho
                 f"--env.image_size={size.image_size}", f"--eval.n_episodes={size.eval_episodes}",
                 "--eval.batch_size=1", "--eval.use_async_envs=false", f"--policy.device={device}",
                 f"--seed={size.eval_seed}", f"--output_dir={eval_dir}",
+                *([f"--env.episode_length={size.eval_episode_length}"] if size.eval_episode_length else []),
             ])
         success[task] = json.loads(info_path.read_text())["overall"]["pc_success"]
     return success
@@ -109,7 +110,7 @@ def stage_intent(runner: Runner, size: RunSize, out: Path, root: Path, checkpoin
     train, test = split(data, 0.2, seed=0)
     predictors = {"IDAGC (HIE)": HIEPredictor(checkpoint, REPO_ID, root, device)}
     for name, cls in ALL_BASELINES.items():
-        predictors[name] = cls(epochs=size.intent_epochs) if name != "constant_velocity" else cls()
+        predictors[name] = cls() if name == "constant_velocity" else cls(epochs=size.intent_epochs)
     rows = evaluate(predictors, train, test)
     example = _intent_example(test, predictors, predict)
     runner.note("intent", f"in-process: Table II on {root} (80/20 episode split, seed 0)", time.time() - start)

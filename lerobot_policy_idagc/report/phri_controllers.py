@@ -1,12 +1,13 @@
 """The two pHRI baselines of the paper's Fig. 5, as controllers: observation -> 7-D action.
 
-Both read only what a real UR5 would give them: the wrist F/T window and the
-state (`agent_pos`). The action is the set-point of the simulator's 100 Hz
+Both read only what a real UR5 would give them: the wrist F/T window, the EE
+motion window and the state (`agent_pos`); role switching also gets the task's
+target position. The action is the set-point of the simulator's 100 Hz
 impedance controller (K = 1500 N/m), see docs/data_contract.md.
 
 * `AdmittanceController` (full-time admittance, Ma et al. 2024-like): the robot
-  only follows the human's force. Set-point = x + (D / K + dt / 2) xdot + f / k_adm, with
-  f the measured force in the base frame and D, K the impedance controller's
+  only follows the human's force. Set-point = x + (D / K + dt / 2) xdot + f / k_adm,
+  with f the measured force in the base frame and D, K the impedance controller's
   damping and stiffness. The velocity lead cancels the controller's own damping
   (-D xdot, which would otherwise oppose every motion the human leads) on
   average over the 100 ms the set-point is held, so the robot's force is about

@@ -26,6 +26,7 @@ import numpy as np
 from tqdm.auto import tqdm
 
 import lerobot_env_ur5hrc  # noqa: F401  (registers the gym ids)
+from lerobot_env_ur5hrc.experts import make_expert
 from lerobot_env_ur5hrc.human import get_profile
 from lerobot_env_ur5hrc.metrics import assistance_level, human_work, interaction_angle, phri_summary
 from lerobot_env_ur5hrc.tasks.base import MODE_PHYSICAL
@@ -126,6 +127,18 @@ class PolicyController:
         return self.runner(obs, self.task)
 
 
+class ExpertController:
+    """The recorder's scripted expert, which reads the human's latent intent (privileged): what IDAGC imitates,
+    so its row is the ceiling an imitating policy can reach in this simulator."""
+
+    def reset(self, env) -> None:
+        self.expert = make_expert(env)
+        self.expert.reset()
+
+    def __call__(self, obs: dict) -> np.ndarray:
+        return self.expert(obs)
+
+
 def _check_inputs(seeds, profiles) -> tuple[list[int], list[str]]:
     seeds, profiles = [int(s) for s in seeds], list(profiles)
     if not seeds or not profiles:
@@ -140,12 +153,13 @@ def _check_inputs(seeds, profiles) -> tuple[list[int], list[str]]:
 
 
 def run_phri_comparison(checkpoint, seeds, profiles, device: str = "cpu", progress: bool = True,
-                        max_steps: int | None = None) -> dict:
+                        max_steps: int | None = None, with_expert: bool = False) -> dict:
     """Roll out IDAGC (the checkpoint), full-time admittance and role switching on the same episodes.
 
     Returns JSON-serialisable {"rows": per method and profile, "episodes": per episode, "traces": one
     example episode per method (the first profile's first seed), "settings": what produced them}.
-    `max_steps` shortens episodes (tests); None keeps the task's 200.
+    `max_steps` shortens episodes (tests); None keeps the task's 200. `with_expert` adds the privileged
+    scripted expert as a reference row ("expert (privileged)").
     """
     from .policy_runner import PolicyRunner
 
@@ -157,6 +171,8 @@ def run_phri_comparison(checkpoint, seeds, profiles, device: str = "cpu", progre
         "full-time admittance": (baselines.AdmittanceController(), {"render_cameras": False}),
         "role switching": (baselines.RoleSwitchingController(), {"render_cameras": False}),
     }
+    if with_expert:
+        methods["expert (privileged)"] = (ExpertController(), {"render_cameras": False})
     limit = {} if max_steps is None else {"max_episode_steps": max_steps}
     episodes, traces = [], {}
     bar = tqdm(total=len(methods) * len(profiles) * len(seeds), desc="pHRI rollouts", unit="episode",

@@ -33,6 +33,7 @@ class RunSize:
     # --policy.* overrides per policy type; empty = the paper-sized defaults.
     overrides: dict = field(default_factory=dict)
     intent_epochs: int = 30
+    eval_episode_length: int | None = None  # None: each task's own limit
     record_seed: int = 0
     eval_seed: int = 100_000  # evaluation seeds never overlap the recorded ones
 
@@ -77,4 +78,24 @@ FULL = RunSize(
     video=True,
 )
 
-SIZES = {s.name: s for s in (QUICK, FULL)}
+# Seconds-sized, for the report command's own test: proves every stage and file, measures nothing.
+SMOKE = RunSize(
+    name="smoke",
+    methods=("IDAGC",),
+    episodes_per_task=2,
+    image_size=32,
+    train_steps=4,
+    batch_size=4,
+    eval_episodes=1,
+    video=False,
+    overrides={
+        "idagc": dict(dim_model=32, n_layers=1, n_heads=2, dim_feedforward=64, head_hidden_dim=64, intent_dim=32,
+                      intent_heads=2, intent_past_layers=1, intent_future_layers=1, intent_decoder_layers=1,
+                      intent_dim_feedforward=64, latent_dim=8, spatial_softmax_keypoints=8, force_spectrogram=False,
+                      force_conv_channels=16),
+    },
+    intent_epochs=1,
+    eval_episode_length=5,
+)
+
+SIZES = {s.name: s for s in (QUICK, FULL, SMOKE)}

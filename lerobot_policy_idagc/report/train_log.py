@@ -4,7 +4,7 @@ import re
 from pathlib import Path
 
 _STEP = re.compile(r"\bstep:(\d+(?:\.\d+)?)([KMB]?)\s")
-_PAIR = re.compile(r"\b([a-z_]+):(-?\d+(?:\.\d+)?(?:e-?\d+)?)\b")
+_PAIR = re.compile(r"(?<!\S)([a-z_/]+):(-?\d+(?:\.\d+)?(?:e-?\d+)?)\b")
 _SCALE = {"": 1, "K": 1e3, "M": 1e6, "B": 1e9}
 _COUNTERS = {"step", "smpl", "ep", "epch"}
 

@@ -1,0 +1,67 @@
+"""`idagc-report` end to end at smoke size: every stage runs for real and every table and figure is written."""
+
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from lerobot_policy_idagc.report.train_log import parse_train_log
+
+BIN = Path(sys.executable).parent
+
+
+def test_train_log_parser_reads_counters_and_policy_metrics(tmp_path):
+    log = tmp_path / "train.log"
+    log.write_text("noise\nINFO ot_train.py:641 step:1K smpl:16K ep:55 epch:3.04 loss:2.617 grdn:2.0 "
+                   "lr:3.0e-04 smp/s:14 bc:0.125 kl:1.036\nstep:1K without a loss\n")
+    (row,) = parse_train_log(log)
+    assert row == {"step": 1000, "loss": 2.617, "grdn": 2.0, "lr": 3.0e-4, "smp/s": 14.0, "bc": 0.125, "kl": 1.036}
+
+
+@pytest.fixture(scope="module")
+def smoke_report(tmp_path_factory):
+    work = tmp_path_factory.mktemp("report")
+    result = subprocess.run(
+        [str(BIN / "idagc-report"), "--size", "smoke", "--out", str(work / "out"), "--report-dir", str(work / "report")],
+        capture_output=True, text=True, timeout=600,
+    )
+    assert result.returncode == 0, result.stderr[-4000:]
+    return work
+
+
+def test_report_has_every_table_and_figure(smoke_report):
+    report = smoke_report / "report"
+    for name in ("index.md", "train_loss.png", "success.png", "intent_example.png"):
+        assert (report / name).is_file() and (report / name).stat().st_size > 0, name
+    text = (report / "index.md").read_text()
+    for heading in ("## Dataset", "## Training", "## Task success", "## Intent estimation", "## Commands"):
+        assert heading in text, heading
+    success_rows = [line for line in text.splitlines() if line.startswith("| IDAGC |")]
+    assert len(success_rows) == 1
+    for row in success_rows:  # three task columns, each a parsable percentage
+        values = [float(v) for v in row.strip("|").split("|")[1:]]
+        assert len(values) == 3 and all(0.0 <= v <= 100.0 for v in values)
+    intent_rows = [line for line in text.splitlines() if re.match(r"\| (IDAGC \(HIE\)|lstm) \| all \|", line)]
+    assert len(intent_rows) == 2
+    for row in intent_rows:
+        float(row.strip("|").split("|")[3])  # e_avg_mm parses
+
+
+def test_every_number_traces_to_a_logged_command(smoke_report):
+    out = smoke_report / "out"
+    commands = json.loads((out / "commands.json").read_text())
+    stages = {c["stage"] for c in commands}
+    assert {"record", "train_idagc", "intent"} <= stages
+    assert {f"eval_idagc_{t}" for t in ("PHRIObstacle-v0", "RemoteHandover-v0", "GuidedPlace-v0")} <= stages
+    assert all(c["exit_code"] == 0 for c in commands)
+    for c in commands:
+        if "log" in c:
+            assert (out / c["log"]).is_file()
+    # A second run finds every stage's output and only rewrites the report.
+    again = subprocess.run([str(BIN / "idagc-report"), "--size", "smoke", "--out", str(out), "--report-dir",
+                            str(smoke_report / "report")], capture_output=True, text=True, timeout=300)
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert len(json.loads((out / "commands.json").read_text())) == len(commands)
