@@ -67,6 +67,26 @@ QUICK = RunSize(
     intent_epochs=15,
 )
 
+# The largest run that fits a 2-core CPU in about an hour (IDAGC and ACT only).
+CPU = RunSize(
+    name="cpu",
+    methods=("IDAGC", "ACT"),
+    episodes_per_task=20,
+    image_size=64,
+    train_steps=1200,
+    batch_size=24,
+    eval_episodes=20,
+    video=False,
+    overrides={
+        "idagc": dict(dim_model=128, n_layers=4, n_heads=4, dim_feedforward=512, head_hidden_dim=256,
+                      intent_dim=128, intent_heads=4, intent_dim_feedforward=256, latent_dim=32,
+                      spatial_softmax_keypoints=32, force_spectrogram=False, optimizer_lr=3e-4),
+        "act": dict(dim_model=128, n_heads=4, dim_feedforward=512, n_encoder_layers=4, n_vae_encoder_layers=2,
+                    optimizer_lr=3e-4, optimizer_lr_backbone=3e-4),
+    },
+    intent_epochs=30,
+)
+
 FULL = RunSize(
     name="full",
     methods=tuple(METHODS),
@@ -98,4 +118,4 @@ SMOKE = RunSize(
     eval_episode_length=5,
 )
 
-SIZES = {s.name: s for s in (QUICK, FULL, SMOKE)}
+SIZES = {s.name: s for s in (QUICK, CPU, FULL, SMOKE)}
