@@ -73,9 +73,9 @@ CPU = RunSize(
     methods=("IDAGC", "ACT"),
     episodes_per_task=20,
     image_size=64,
-    train_steps=1200,
+    train_steps=800,
     batch_size=24,
-    eval_episodes=20,
+    eval_episodes=10,
     video=False,
     overrides={
         "idagc": dict(dim_model=128, n_layers=4, n_heads=4, dim_feedforward=512, head_hidden_dim=256,
