@@ -107,6 +107,18 @@ def test_train_from_hub_dataset_push_policy_and_load_it_back_with_identical_acti
     torch.testing.assert_close(from_hub, _action_chunks(local_model, batch), rtol=0, atol=0)
     assert from_hub.shape[0] == 3 and from_hub.shape[-1] == 7 and torch.isfinite(from_hub).all()
 
+    # lerobot-eval loads the pushed policy by its hub id and runs it in the simulator.
+    eval_dir = tmp_path / "eval"
+    seen_before = len(hub.server.request_log)
+    evaluated = subprocess.run([
+        str(BIN / "lerobot-eval"), "--policy.path=user/idagc_tiny", "--env.type=ur5_hrc",
+        "--env.task=PHRIObstacle-v0", "--env.image_size=32", "--env.episode_length=3", "--eval.n_episodes=1",
+        "--eval.batch_size=1", "--eval.use_async_envs=false", "--policy.device=cpu", f"--output_dir={eval_dir}",
+    ], capture_output=True, text=True, timeout=300, env=hub.subprocess_env())
+    assert evaluated.returncode == 0, evaluated.stderr[-4000:]
+    assert (eval_dir / "eval_info.json").is_file()
+    assert any("user/idagc_tiny" in line for line in hub.server.request_log[seen_before:])
+
 
 def test_a_push_refused_with_500_fails_clearly_and_keeps_the_local_checkpoint(hub, recorded_dataset, tmp_path):
     repo_id, root = recorded_dataset
