@@ -146,6 +146,7 @@ class UR5HRCEnv(gym.Env):
 
     def _info(self, intent_changed: bool, success: bool = False) -> dict:
         sim, human = self.sim, self._task.human
+        trace = sim.tick_trace.astype(np.float32)  # the step's controller ticks (none after reset)
         return {
             "is_success": bool(success),
             "mode": int(self._task.mode),
@@ -158,5 +159,8 @@ class UR5HRCEnv(gym.Env):
             "intent_changed": bool(intent_changed),
             "contact_obstacle": bool(sim.contact_obstacle),
             "time": float(sim.data.time),
+            "f_h_ticks": trace[:, 0:3],
+            "f_r_ticks": trace[:, 3:6],
+            "ee_pos_ticks": trace[:, 6:9],
         }
 

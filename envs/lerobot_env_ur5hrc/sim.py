@@ -85,6 +85,9 @@ class UR5Sim:
         self.human: ScriptedHuman | None = None
         self._motion_row = np.zeros(6)
         self._human_row = np.zeros(6)
+        # Per controller tick of the last `run_ticks`: f_h, f_r (base frame, the tick's applied forces) and
+        # the TCP position after the tick, so pHRI metrics can be computed at 100 Hz.
+        self.tick_trace = np.zeros((0, 9))
         self._rng = np.random.default_rng(0)
         # Views into MjData, made once: attribute access on MjData builds a new array every time.
         d = self.data
@@ -112,6 +115,7 @@ class UR5Sim:
         self.gripper_command = 0.0
         self.contact_obstacle = False
         self.human = human
+        self.tick_trace = np.zeros((0, 9))
         self._rng = rng
         mujoco.mj_forward(m, d)
         self._sense()
@@ -186,11 +190,16 @@ class UR5Sim:
     def run_ticks(self, n_ticks: int) -> None:
         """Advance n_ticks controller ticks; F/T readings are computed per batch of up to 10 ticks."""
         done = 0
+        trace = self.tick_trace = np.empty((n_ticks, 9))
         while done < n_ticks:
             batch = min(FT_BATCH_TICKS, n_ticks - done)
             for tick in range(batch):
                 self._tick()
                 self.ft.record(tick)
+                row = trace[done + tick]
+                row[:3] = self.human.force
+                row[3:6] = self.controller.wrench[:3]
+                row[6:] = self.ee_pos
             self.force_history.push_rows(self.ft.readings(batch, self._rng.standard_normal((batch, 6))))
             done += batch
         self._update_grasp()

@@ -14,10 +14,17 @@ Per-episode values are averaged over episodes (each episode weighs the same).
 
     result = run_phri_comparison(checkpoint, seeds=range(100000, 100010), profiles=["nominal"])
     plot_phri(result["traces"], "report/phri.png")
+
+or from the shell (JSON, PNG and a markdown table):
+
+    python -m lerobot_policy_idagc.report.phri_eval CHECKPOINT --seeds 100000:100010 --out phri.json --plot phri.png
 """
 
 from __future__ import annotations
 
+import argparse
+import json
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -27,7 +34,7 @@ from tqdm.auto import tqdm
 
 import lerobot_env_ur5hrc  # noqa: F401  (registers the gym ids)
 from lerobot_env_ur5hrc.experts import make_expert
-from lerobot_env_ur5hrc.human import get_profile
+from lerobot_env_ur5hrc.human import PROFILES, get_profile
 from lerobot_env_ur5hrc.metrics import assistance_level, human_work, interaction_angle, phri_summary
 from lerobot_env_ur5hrc.tasks.base import MODE_PHYSICAL
 
@@ -128,8 +135,8 @@ class PolicyController:
 
 
 class ExpertController:
-    """The recorder's scripted expert, which reads the human's latent intent (privileged): what IDAGC imitates,
-    so its row is the ceiling an imitating policy can reach in this simulator."""
+    """The recorder's scripted expert, which reads the human's latent intent (privileged): the teacher IDAGC
+    imitates, so its row is what a perfect imitation would score in this simulator."""
 
     def reset(self, env) -> None:
         self.expert = make_expert(env)
@@ -245,3 +252,50 @@ def _json_float(value) -> float | None:
 
 def _json_floats(values: np.ndarray) -> list:
     return [None if np.isnan(v) else round(float(v), 3) for v in values]
+
+
+TABLE_COLUMNS = ("method", "profile", "episodes", "theta_deg", "i_asst_n", "mu", "work_j", "success_rate")
+
+
+def markdown_table(rows: list[dict]) -> str:
+    lines = ["| " + " | ".join(TABLE_COLUMNS) + " |", "|" + "---|" * len(TABLE_COLUMNS)]
+    for row in sorted(rows, key=lambda r: (r["profile"] != "all", r["profile"], r["method"])):
+        cells = ["-" if row[c] is None else f"{row[c]:.2f}" if isinstance(row[c], float) else str(row[c])
+                 for c in TABLE_COLUMNS]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def _seed_range(text: str) -> list[int]:
+    start, _, stop = text.partition(":")
+    try:
+        return list(range(int(start), int(stop))) if stop else [int(start)]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"seeds must be START:STOP or one integer, got {text!r}") from None
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description="pHRI comparison (the paper's Fig. 5) on PHRIObstacle-v0")
+    parser.add_argument("checkpoint", help="a lerobot-train pretrained_model directory")
+    parser.add_argument("--seeds", type=_seed_range, default=_seed_range("100000:100010"),
+                        help="held-out seeds START:STOP (default 100000:100010)")
+    parser.add_argument("--profiles", nargs="+", default=list(PROFILES), help="human profiles (default: all)")
+    parser.add_argument("--device", default="cpu")
+    parser.add_argument("--with-expert", action="store_true", help="add the privileged expert as a reference")
+    parser.add_argument("--max-steps", type=int, default=None, help="cut episodes short (default: the task's 200)")
+    parser.add_argument("--out", default=None, help="write the result JSON here")
+    parser.add_argument("--plot", default=None, help="write the Fig. 5 PNG here")
+    args = parser.parse_args(argv)
+    result = run_phri_comparison(args.checkpoint, args.seeds, args.profiles, args.device,
+                                 max_steps=args.max_steps, with_expert=args.with_expert)
+    result["command"] = " ".join(["python -m lerobot_policy_idagc.report.phri_eval", *(argv or sys.argv[1:])])
+    if args.out:
+        Path(args.out).write_text(json.dumps(result, allow_nan=False) + "\n")
+    if args.plot:
+        plot_phri(result["traces"], args.plot)
+    print(markdown_table(result["rows"]))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -14,6 +14,7 @@ import pytest
 import lerobot_env_ur5hrc  # noqa: F401  (registers the gym ids)
 from lerobot_policy_idagc.report.phri_controllers import AdmittanceController, RoleSwitchingController, measured_force
 from lerobot_policy_idagc.report.phri_eval import GYM_ID, plot_phri, run_phri_comparison
+from lerobot_policy_idagc.report.phri_eval import main as phri_main
 
 BIN = Path(sys.executable).parent
 # A tiny IDAGC (as tests/policy's TINY_CONFIG; that conftest's fixtures are not visible from tests/report).
@@ -132,13 +133,17 @@ def tiny_checkpoint(recorded_dataset, tmp_path_factory) -> Path:
 
 
 @pytest.fixture(scope="module")
-def comparison(tiny_checkpoint) -> dict:
-    return run_phri_comparison(tiny_checkpoint, seeds=[100_001], profiles=["hesitant"], progress=False, max_steps=25,
-                               with_expert=True)
+def comparison(tiny_checkpoint, tmp_path_factory) -> dict:
+    """The comparison through its command line, read back from the JSON it writes."""
+    out = tmp_path_factory.mktemp("phri") / "phri.json"
+    assert phri_main([str(tiny_checkpoint), "--seeds", "100001", "--profiles", "hesitant", "--max-steps", "25",
+                      "--with-expert", "--out", str(out)]) == 0
+    return json.loads(out.read_text())
 
 
 def test_closed_loop_comparison_of_all_three_methods_gives_finite_metrics(comparison):
-    json.dumps(comparison, allow_nan=False)  # JSON as it is, no NaN
+    json.dumps(comparison, allow_nan=False)  # standard JSON, no NaN
+    assert comparison["seeds"] == [100_001] and "--max-steps 25" in comparison["command"]
     rows = {(r["method"], r["profile"]): r for r in comparison["rows"]}
     methods = ["IDAGC", "full-time admittance", "role switching", "expert (privileged)"]
     assert set(rows) == {(m, p) for m in methods for p in ("hesitant", "all")}
@@ -171,6 +176,8 @@ def test_held_out_seeds_are_enforced(tiny_checkpoint):
         run_phri_comparison(tiny_checkpoint, seeds=[3], profiles=["nominal"], progress=False)
     with pytest.raises(ValueError, match="unknown human_profile"):
         run_phri_comparison(tiny_checkpoint, seeds=[100_000], profiles=["sleepy"], progress=False)
+    with pytest.raises(SystemExit):  # argparse: "seeds must be START:STOP or one integer"
+        phri_main([str(tiny_checkpoint), "--seeds", "100000-100010"])
 
 
 def test_plot_phri_writes_a_png(comparison, tmp_path):
