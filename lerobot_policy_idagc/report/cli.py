@@ -1,4 +1,4 @@
-"""`idagc-report`: record -> train -> evaluate -> intent comparison -> report/index.md.
+"""`idagc-report`: record -> train -> evaluate -> intent and pHRI comparisons -> report/index.md.
 
     idagc-report --quick                  # CPU-sized, ~10 min on 2 cores
     idagc-report --size full --device cuda  # the GPU-sized run, same stages
@@ -119,6 +119,22 @@ def stage_intent(runner: Runner, size: RunSize, out: Path, root: Path, checkpoin
     return result
 
 
+def stage_phri(runner: Runner, size: RunSize, out: Path, checkpoint: Path, device: str) -> dict:
+    """Fig. 5: IDAGC vs full-time admittance vs role switching in closed loop on PHRIObstacle, held-out seeds."""
+    result_path = out / "phri.json"
+    if not result_path.is_file():
+        from .phri_eval import run_phri_comparison
+
+        start = time.time()
+        seeds = range(size.eval_seed, size.eval_seed + size.phri_seeds_per_profile)
+        result = run_phri_comparison(checkpoint, seeds, list(size.phri_profiles), device, with_expert=True,
+                                     max_steps=size.eval_episode_length)
+        runner.note("phri", f"in-process: run_phri_comparison({checkpoint}, seeds {seeds.start}..{seeds.stop - 1}, "
+                            f"profiles {', '.join(size.phri_profiles)})", time.time() - start)
+        result_path.write_text(json.dumps(result) + "\n")
+    return json.loads(result_path.read_text())
+
+
 def _intent_example(test, predictors: dict, predict) -> dict:
     """The first test frame right after an intent change (else the first physical one), for Fig. 4d."""
     candidates = np.flatnonzero(test.after_change) if test.after_change.any() else np.flatnonzero(test.mode == 2)
@@ -141,8 +157,10 @@ def _table(rows: list[dict], columns: list[str]) -> str:
     return "\n".join(lines)
 
 
-def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, success: dict, intent: dict) -> Path:
+def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, success: dict, intent: dict,
+                 phri: dict) -> Path:
     from .intent_eval import ratio_to_best_baseline
+    from .phri_eval import markdown_table, plot_phri
 
     report_dir.mkdir(parents=True, exist_ok=True)
     manifest = _manifest(root) or {"episodes": []}
@@ -156,6 +174,7 @@ def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, success
         np.array(ex["true"]), {k: np.array(v) for k, v in ex["predictions"].items()}, np.array(ex["history"]),
         report_dir / "intent_example.png", f"test episode {ex['episode']}, dataset row {ex['row']}")
 
+    plot_phri(phri["traces"], report_dir / "phri.png")
     episodes = manifest["episodes"]
     per_task = {}
     for e in episodes:
@@ -215,6 +234,21 @@ Per human profile:
 
 ![intent example](intent_example.png)
 
+## Physical interaction quality (the paper's Fig. 5)
+
+Closed loop on PHRIObstacle-v0, seeds {phri["seeds"][0]}..{phri["seeds"][-1]} per profile (never recorded).
+theta, I_ASST and mu over the physical-interaction phase at 100 Hz, W (signed: negative when the robot drags
+the human) over the whole episode; "expert (privileged)" reads the human's hidden intent and is a reference.
+Goals: IDAGC theta < 60 deg, mu > 0.8, W <= 0.5x full-time admittance.
+
+{markdown_table([r for r in phri["rows"] if r["profile"] == "all"])}
+
+Per profile:
+
+{markdown_table([r for r in phri["rows"] if r["profile"] != "all"])}
+
+![pHRI](phri.png)
+
 ## Commands
 
 {_table(commands, ["stage", "seconds", "exit_code", "command"])}
@@ -242,7 +276,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.fresh and out.exists():
         shutil.rmtree(out)
     runner = Runner(out)
-    with tqdm(total=4, desc="idagc-report", unit="stage") as bar:
+    with tqdm(total=5, desc="idagc-report", unit="stage") as bar:
 
         def stage(name, fn, *fn_args):
             bar.set_postfix_str(name)
@@ -254,7 +288,8 @@ def main(argv: list[str] | None = None) -> int:
             root = stage("record", stage_record, runner, size, out)
             checkpoints, success = stage("train + eval", stage_methods, runner, size, out, root, args.device)
             intent = stage("intent", stage_intent, runner, size, out, root, checkpoints["IDAGC"], args.device)
-            path = stage("write", write_report, args.report_dir, out, size, root, success, intent)
+            phri = stage("pHRI", stage_phri, runner, size, out, checkpoints["IDAGC"], args.device)
+            path = stage("write", write_report, args.report_dir, out, size, root, success, intent, phri)
         except StageFailed as err:
             print(f"idagc-report: {err}", file=sys.stderr)
             return 1

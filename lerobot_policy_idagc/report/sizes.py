@@ -34,6 +34,8 @@ class RunSize:
     overrides: dict = field(default_factory=dict)
     intent_epochs: int = 30
     eval_episode_length: int | None = None  # None: each task's own limit
+    phri_seeds_per_profile: int = 10  # closed-loop PHRIObstacle episodes per human profile and method
+    phri_profiles: tuple[str, ...] = ("nominal", "hesitant", "aggressive", "oscillatory", "conflicting")
     record_seed: int = 0
     eval_seed: int = 100_000  # evaluation seeds never overlap the recorded ones
 
@@ -65,6 +67,7 @@ QUICK = RunSize(
                     optimizer_lr=3e-4, optimizer_lr_backbone=3e-4),
     },
     intent_epochs=15,
+    phri_seeds_per_profile=2,
 )
 
 # The largest run that fits a 2-core CPU in about an hour (IDAGC and ACT only).
@@ -85,6 +88,7 @@ CPU = RunSize(
                     optimizer_lr=3e-4, optimizer_lr_backbone=3e-4),
     },
     intent_epochs=30,
+    phri_seeds_per_profile=4,
 )
 
 FULL = RunSize(
@@ -116,6 +120,8 @@ SMOKE = RunSize(
     },
     intent_epochs=1,
     eval_episode_length=5,
+    phri_seeds_per_profile=1,
+    phri_profiles=("nominal",),
 )
 
 SIZES = {s.name: s for s in (QUICK, CPU, FULL, SMOKE)}

@@ -34,12 +34,14 @@ def smoke_report(tmp_path_factory):
 
 def test_report_has_every_table_and_figure(smoke_report):
     report = smoke_report / "report"
-    for name in ("index.md", "train_loss.png", "success.png", "intent_example.png"):
+    for name in ("index.md", "train_loss.png", "success.png", "intent_example.png", "phri.png"):
         assert (report / name).is_file() and (report / name).stat().st_size > 0, name
     text = (report / "index.md").read_text()
-    for heading in ("## Dataset", "## Training", "## Task success", "## Intent estimation", "## Commands"):
+    for heading in ("## Dataset", "## Training", "## Task success", "## Intent estimation",
+                    "## Physical interaction quality", "## Commands"):
         assert heading in text, heading
-    success_rows = [line for line in text.splitlines() if line.startswith("| IDAGC |")]
+    success_section = text.split("## Task success")[1].split("## Intent estimation")[0]
+    success_rows = [line for line in success_section.splitlines() if line.startswith("| IDAGC |")]
     assert len(success_rows) == 1
     for row in success_rows:  # three task columns, each a parsable percentage
         values = [float(v) for v in row.strip("|").split("|")[1:]]
@@ -48,13 +50,16 @@ def test_report_has_every_table_and_figure(smoke_report):
     assert len(intent_rows) == 2
     for row in intent_rows:
         float(row.strip("|").split("|")[3])  # e_avg_mm parses
+    phri_rows = [line for line in text.splitlines()
+                 if line.startswith(("| IDAGC | all |", "| full-time admittance | all |", "| role switching | all |"))]
+    assert len(phri_rows) == 3
 
 
 def test_every_number_traces_to_a_logged_command(smoke_report):
     out = smoke_report / "out"
     commands = json.loads((out / "commands.json").read_text())
     stages = {c["stage"] for c in commands}
-    assert {"record", "train_idagc", "intent"} <= stages
+    assert {"record", "train_idagc", "intent", "phri"} <= stages
     assert {f"eval_idagc_{t}" for t in ("PHRIObstacle-v0", "RemoteHandover-v0", "GuidedPlace-v0")} <= stages
     assert all(c["exit_code"] == 0 for c in commands)
     for c in commands:
