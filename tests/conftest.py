@@ -34,3 +34,23 @@ def recorded_dataset(tmp_path_factory) -> tuple[str, "os.PathLike"]:
         )
     )
     return repo_id, root
+
+
+# Tiny but complete IDAGC: every branch on except the spectrogram ResNet, which the component tests cover.
+TINY_IDAGC_CONFIG = dict(
+    dim_model=32, n_layers=2, n_heads=2, dim_feedforward=64, head_hidden_dim=64,
+    intent_dim=32, intent_heads=2, intent_past_layers=1, intent_future_layers=1, intent_decoder_layers=1,
+    intent_dim_feedforward=64, latent_dim=8, spatial_softmax_keypoints=8, image_resize=32,
+    force_spectrogram=False, force_conv_channels=16, force_conv_layers=3, dropout=0.0, device="cpu",
+)
+
+
+@pytest.fixture(scope="session")
+def tiny_idagc_config() -> dict:
+    return dict(TINY_IDAGC_CONFIG)
+
+
+@pytest.fixture(scope="session")
+def tiny_train_flags() -> list[str]:
+    """TINY_IDAGC_CONFIG as lerobot-train flags."""
+    return [f"--policy.{k}={str(v).lower() if isinstance(v, bool) else v}" for k, v in TINY_IDAGC_CONFIG.items()]

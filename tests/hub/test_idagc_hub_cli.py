@@ -13,27 +13,19 @@ import torch
 from huggingface_hub import HfApi, hf_hub_download, snapshot_download
 
 BIN = Path(sys.executable).parent
-# tests/policy/conftest.py's TINY_CONFIG as flags (conftest modules cannot be imported across folders).
-TINY_IDAGC_FLAGS = [
-    "--policy.dim_model=32", "--policy.n_layers=2", "--policy.n_heads=2", "--policy.dim_feedforward=64",
-    "--policy.head_hidden_dim=64", "--policy.intent_dim=32", "--policy.intent_heads=2",
-    "--policy.intent_past_layers=1", "--policy.intent_future_layers=1", "--policy.intent_decoder_layers=1",
-    "--policy.intent_dim_feedforward=64", "--policy.latent_dim=8", "--policy.spatial_softmax_keypoints=8",
-    "--policy.image_resize=32", "--policy.force_spectrogram=false", "--policy.force_conv_channels=16",
-    "--policy.force_conv_layers=3", "--policy.dropout=0.0", "--policy.device=cpu",
-]
 PUSHED_FILES = {
     "config.json", "model.safetensors", "train_config.json", "README.md",
     "policy_preprocessor.json", "policy_postprocessor.json",
 }
 
 
-def _lerobot_train(hub, dataset_args: list[str], output_dir: Path, repo_id: str, steps: int, extra=()):
+def _lerobot_train(hub, flags: list[str], dataset_args: list[str], output_dir: Path, repo_id: str, steps: int,
+                   extra=()):
     args = [
         str(BIN / "lerobot-train"), "--policy.type=idagc", *dataset_args, f"--output_dir={output_dir}",
         "--policy.push_to_hub=true", f"--policy.repo_id={repo_id}", "--num_workers=0", "--batch_size=4",
         f"--steps={steps}", f"--save_freq={steps}", "--log_freq=5", "--wandb.enable=false",
-        *TINY_IDAGC_FLAGS, *extra,
+        *flags, *extra,
     ]
     return subprocess.run(args, capture_output=True, text=True, timeout=400, env=hub.subprocess_env())
 
@@ -73,12 +65,13 @@ def hub_dataset(hub, tmp_path):
     return repo_id, root
 
 
-def test_train_from_hub_dataset_push_policy_and_load_it_back_with_identical_actions(hub, hub_dataset, tmp_path):
+def test_train_from_hub_dataset_push_policy_and_load_it_back_with_identical_actions(hub, hub_dataset, tmp_path,
+                                                                                   tiny_train_flags):
     repo_id, local_root = hub_dataset
     output_dir = tmp_path / "run"
 
     result = _lerobot_train(
-        hub, [f"--dataset.repo_id={repo_id}"], output_dir, "user/idagc_tiny", steps=4,
+        hub, tiny_train_flags, [f"--dataset.repo_id={repo_id}"], output_dir, "user/idagc_tiny", steps=4,
         extra=["--save_checkpoint_to_hub=true"],
     )
 
@@ -120,12 +113,14 @@ def test_train_from_hub_dataset_push_policy_and_load_it_back_with_identical_acti
     assert any("user/idagc_tiny" in line for line in hub.server.request_log[seen_before:])
 
 
-def test_a_push_refused_with_500_fails_clearly_and_keeps_the_local_checkpoint(hub, recorded_dataset, tmp_path):
+def test_a_push_refused_with_500_fails_clearly_and_keeps_the_local_checkpoint(hub, recorded_dataset, tmp_path,
+                                                                             tiny_train_flags):
     repo_id, root = recorded_dataset
     hub.server.fail_commits = True
     output_dir = tmp_path / "run"
 
-    result = _lerobot_train(hub, [f"--dataset.repo_id={repo_id}", f"--dataset.root={root}"], output_dir, "user/refused", steps=2)
+    result = _lerobot_train(hub, tiny_train_flags, [f"--dataset.repo_id={repo_id}", f"--dataset.root={root}"],
+                            output_dir, "user/refused", steps=2)
 
     assert result.returncode != 0
     assert "500" in result.stderr and "HfHubHTTPError" in result.stderr

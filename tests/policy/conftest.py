@@ -121,20 +121,6 @@ def reduced_dataset_root(tmp_path_factory) -> Path:
     return make_synthetic_dataset(tmp_path_factory.mktemp("idagc_data") / "reduced", n_episodes=2, drop=drop)
 
 
-# Tiny but complete: every branch on except the spectrogram ResNet, which the component tests cover.
-TINY_CONFIG = dict(
-    dim_model=32, n_layers=2, n_heads=2, dim_feedforward=64, head_hidden_dim=64,
-    intent_dim=32, intent_heads=2, intent_past_layers=1, intent_future_layers=1, intent_decoder_layers=1,
-    intent_dim_feedforward=64, latent_dim=8, spatial_softmax_keypoints=8, image_resize=32,
-    force_spectrogram=False, force_conv_channels=16, force_conv_layers=3, dropout=0.0, device="cpu",
-)
-
-
-def tiny_cli_args() -> list[str]:
-    """TINY_CONFIG as lerobot-train flags."""
-    return [f"--policy.{k}={str(v).lower() if isinstance(v, bool) else v}" for k, v in TINY_CONFIG.items()]
-
-
 def load_batch(root: Path, config, batch_size: int = 8, seed: int = 0, repo_id: str = SYNTHETIC_REPO_ID):
     """(raw training batch, dataset meta): delta-indexed action chunks, uint8 images scaled to [0, 1]."""
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
@@ -150,15 +136,15 @@ def load_batch(root: Path, config, batch_size: int = 8, seed: int = 0, repo_id: 
     return batch, dataset.meta
 
 
-def build_policy(root: Path, repo_id: str = SYNTHETIC_REPO_ID, **overrides):
-    """A tiny IDAGC built by LeRobot's own factory from the dataset at root, with its processors."""
+def build_policy(root: Path, repo_id: str = SYNTHETIC_REPO_ID, **config_kwargs):
+    """An IDAGC built by LeRobot's own factory from the dataset at root, with its processors."""
     from lerobot.datasets.lerobot_dataset import LeRobotDatasetMetadata
     from lerobot.policies.factory import make_policy, make_pre_post_processors
 
     from lerobot_policy_idagc import IDAGCConfig
 
     meta = LeRobotDatasetMetadata(repo_id, root=root)
-    config = IDAGCConfig(**{**TINY_CONFIG, **overrides})
+    config = IDAGCConfig(**config_kwargs)
     policy = make_policy(config, ds_meta=meta)
     preprocessor, postprocessor = make_pre_post_processors(config, dataset_stats=meta.stats)
     return policy, preprocessor, postprocessor, meta
@@ -166,8 +152,12 @@ def build_policy(root: Path, repo_id: str = SYNTHETIC_REPO_ID, **overrides):
 
 # Helpers as fixtures: under --import-mode=importlib test modules cannot import conftest.
 @pytest.fixture(scope="session")
-def build_tiny_policy():
-    return build_policy
+def build_tiny_policy(tiny_idagc_config):
+    """build_policy with the suite's tiny config (tests/conftest.py) under the given overrides."""
+    def build(root: Path, repo_id: str = SYNTHETIC_REPO_ID, **overrides):
+        return build_policy(root, repo_id, **{**tiny_idagc_config, **overrides})
+
+    return build
 
 
 @pytest.fixture(scope="session")
@@ -179,7 +169,3 @@ def load_training_batch():
 def task_strings() -> list[str]:
     return list(TASKS)
 
-
-@pytest.fixture(scope="session")
-def tiny_train_flags() -> list[str]:
-    return tiny_cli_args()

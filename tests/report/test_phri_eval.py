@@ -17,15 +17,6 @@ from lerobot_policy_idagc.report.phri_eval import GYM_ID, plot_phri, run_phri_co
 from lerobot_policy_idagc.report.phri_eval import main as phri_main
 
 BIN = Path(sys.executable).parent
-# A tiny IDAGC (as tests/policy's TINY_CONFIG; that conftest's fixtures are not visible from tests/report).
-TINY_POLICY_FLAGS = [
-    "--policy.dim_model=32", "--policy.n_layers=2", "--policy.n_heads=2", "--policy.dim_feedforward=64",
-    "--policy.head_hidden_dim=64", "--policy.intent_dim=32", "--policy.intent_heads=2",
-    "--policy.intent_past_layers=1", "--policy.intent_future_layers=1", "--policy.intent_decoder_layers=1",
-    "--policy.intent_dim_feedforward=64", "--policy.latent_dim=8", "--policy.spatial_softmax_keypoints=8",
-    "--policy.image_resize=32", "--policy.force_spectrogram=false", "--policy.force_conv_channels=16",
-    "--policy.force_conv_layers=3", "--policy.dropout=0.0", "--policy.device=cpu",
-]
 SIDEWAYS = np.array([0.08, 0.0, 0.0])  # the path runs along y: a push along +x is off the robot's own path
 
 
@@ -118,14 +109,14 @@ def test_role_switching_without_a_target_position_is_a_clear_error():
 
 
 @pytest.fixture(scope="module")
-def tiny_checkpoint(recorded_dataset, tmp_path_factory) -> Path:
+def tiny_checkpoint(recorded_dataset, tiny_train_flags, tmp_path_factory) -> Path:
     """10 steps of a tiny IDAGC by the real lerobot-train on the session's simulator recording."""
     repo_id, root = recorded_dataset
     output_dir = tmp_path_factory.mktemp("phri_train") / "run"
     args = [str(BIN / "lerobot-train"), "--policy.type=idagc", f"--dataset.repo_id={repo_id}",
             f"--dataset.root={root}", f"--output_dir={output_dir}", "--policy.push_to_hub=false", "--num_workers=0",
             "--batch_size=4", "--steps=10", "--save_freq=10", "--log_freq=5", "--wandb.enable=false",
-            *TINY_POLICY_FLAGS]
+            *tiny_train_flags]
     env = {**os.environ, "OMP_NUM_THREADS": "1", "HF_HUB_OFFLINE": "1", "MUJOCO_GL": "egl"}
     result = subprocess.run(args, capture_output=True, text=True, timeout=300, env=env)
     assert result.returncode == 0, result.stderr[-3000:]
