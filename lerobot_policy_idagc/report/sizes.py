@@ -49,7 +49,7 @@ class RunSize:
 
 QUICK = RunSize(
     name="quick",
-    methods=("IDAGC", "ACT"),
+    methods=("IDAGC",),  # the whole story within README's 15-minute budget; comparisons from --size cpu up
     episodes_per_task=6,
     image_size=64,
     train_steps=300,
@@ -63,8 +63,6 @@ QUICK = RunSize(
             intent_dim_feedforward=128, latent_dim=16, spatial_softmax_keypoints=16,
             force_spectrogram=False, force_conv_channels=32, optimizer_lr=3e-4,
         ),
-        "act": dict(dim_model=64, n_heads=4, dim_feedforward=128, n_encoder_layers=2, n_vae_encoder_layers=2,
-                    optimizer_lr=3e-4, optimizer_lr_backbone=3e-4),
     },
     intent_epochs=15,
     phri_seeds_per_profile=2,
