@@ -5,5 +5,5 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 export MUJOCO_GL="${MUJOCO_GL:-egl}" OMP_NUM_THREADS="${OMP_NUM_THREADS:-1}" HF_HUB_OFFLINE=1
-if [ "$#" -eq 0 ]; then set -- --quick; fi
-.venv/bin/idagc-report "$@"
+# --quick first: a later --size in "$@" overrides it.
+.venv/bin/idagc-report --quick "$@"
