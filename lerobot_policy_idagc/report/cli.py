@@ -22,6 +22,7 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from . import plots
+from .intent_data import read_manifest
 from .runner import Runner, StageFailed
 from .sizes import SIZES, TASKS, RunSize, slug
 from .train_log import parse_train_log
@@ -29,15 +30,10 @@ from .train_log import parse_train_log
 REPO_ID = "local/ur5hrc_report"
 
 
-def _manifest(root: Path) -> dict | None:
-    path = root / "meta" / "ur5hrc_recording.json"
-    return json.loads(path.read_text()) if path.is_file() else None
-
-
 def stage_record(runner: Runner, size: RunSize, out: Path) -> Path:
     root = out / "data"
     wanted = size.episodes_per_task * len(TASKS)
-    manifest = _manifest(root)
+    manifest = read_manifest(root)
     have = len(manifest["episodes"]) if manifest else 0
     if have >= wanted:
         return root
@@ -163,7 +159,7 @@ def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, success
     from .phri_eval import markdown_table, plot_phri
 
     report_dir.mkdir(parents=True, exist_ok=True)
-    manifest = _manifest(root) or {"episodes": []}
+    manifest = read_manifest(root) or {"episodes": []}
     train_log = out / "logs" / "train_idagc.log"
     train_rows = parse_train_log(train_log) if train_log.is_file() else []
     if train_rows:

@@ -43,11 +43,15 @@ class IntentSet:
         return len(self.X)
 
 
+def read_manifest(root: Path) -> dict | None:
+    """The recorder's side file of the dataset at `root`, or None for a dataset it did not record."""
+    path = Path(root) / MANIFEST
+    return json.loads(path.read_text()) if path.is_file() else None
+
+
 def _episode_facts(root: Path) -> dict[int, dict]:
-    path = root / MANIFEST
-    if not path.is_file():
-        return {}
-    return {e["episode_index"]: e for e in json.loads(path.read_text())["episodes"]}
+    manifest = read_manifest(root) or {"episodes": []}
+    return {e["episode_index"]: e for e in manifest["episodes"]}
 
 
 def load_intent_set(root: str | Path) -> IntentSet:
