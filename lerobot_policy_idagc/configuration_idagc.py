@@ -98,6 +98,9 @@ class IDAGCConfig(PreTrainedConfig):
     dim_feedforward: int = 1024
     dropout: float = 0.1
     head_hidden_dim: int = 256
+    # Action dimension i is predicted as an offset from state dimension action_anchor_state_indices[i]
+    # (the contract: x, y, z, rx, ry, rz <- ee_x .. ee_rz); the rest absolute. [] = all absolute.
+    action_anchor_state_indices: list[int] = field(default_factory=lambda: [7, 8, 9, 10, 11, 12])
 
     # Human intent encoder (Transformer CVAE).
     intent_dim: int = 256
@@ -108,8 +111,11 @@ class IDAGCConfig(PreTrainedConfig):
     intent_dim_feedforward: int = 512
     latent_dim: int = 32
     kl_free_bits: float = 2.0  # AgentFormer's min clip on the per-sample KL (nats)
-    # Future positions are predicted as displacements from the newest tracked position, in units of this (m).
+    # Future positions are predicted as displacements from a reference, in units of this (m).
     intent_position_scale: float = 0.05
+    # The reference: constant-velocity extrapolation of the newest tracked sample (false: that position held).
+    intent_cv_residual: bool = True
+    intent_rate_hz: float = 100.0  # sample rate of the windows and the future label
     obs_window: int = 50  # T_obs
     future_window: int = 100  # T_fut
 
@@ -170,6 +176,7 @@ class IDAGCConfig(PreTrainedConfig):
             raise ValueError(f"All camera views must share one shape, got {shapes}.")
         if self.use_state:
             self._require(self.state_key, "use_state")
+        self._validate_action_anchor()
         if self.use_force:
             self._require(self.force_key, "use_force")
         if self.use_intent:
@@ -181,6 +188,21 @@ class IDAGCConfig(PreTrainedConfig):
                 raise ValueError(f"'{key}' must have shape ({self.obs_window}, 6) (obs_window), got {ft.shape}.")
         if self.action_feature is None or self.action_feature.type is not FeatureType.ACTION:
             raise ValueError("IDAGC needs an 'action' output feature.")
+
+    def _validate_action_anchor(self) -> None:
+        indices = self.action_anchor_state_indices
+        if not indices:
+            return
+        fix = "or pass --policy.action_anchor_state_indices=[] for absolute actions"
+        if not self.use_state:
+            raise ValueError(f"State-anchored actions need the state (use_state=true), {fix}.")
+        state_dim = self.input_features[self.state_key].shape[0]
+        if self.action_feature is not None and len(indices) > self.action_feature.shape[0]:
+            raise ValueError(f"action_anchor_state_indices has {len(indices)} entries for a "
+                             f"{self.action_feature.shape[0]}-D action, {fix}.")
+        if min(indices) < 0 or max(indices) >= state_dim:
+            raise ValueError(f"action_anchor_state_indices {indices} lie outside the {state_dim}-D state '"
+                             f"{self.state_key}': give the state index of each anchored action dimension, {fix}.")
 
     @property
     def intent_track_key(self) -> str:

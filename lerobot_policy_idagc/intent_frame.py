@@ -1,11 +1,19 @@
-"""The HIE's frame: positions relative to the human's newest tracked position.
+"""The HIE's frame: the future relative to the track's newest sample.
 
-The future Y is predicted as the displacement from the track's newest sample
-(scaled by `position_scale`, metres), and the past X's positions are expressed
-the same way. This makes the intent model translation invariant, and keeps
-millimetre errors visible to the loss: in dataset-normalized absolute units
-1 mm is under 1% of a standard deviation of the hand's workspace position.
-Velocities and forces keep the dataset normalization of the preprocessor.
+The future Y is predicted as the displacement from a reference trajectory
+starting at the track's newest sample (scaled by `position_scale`, metres),
+and the past X's positions are expressed as displacements from that sample.
+This makes the intent model translation invariant, and keeps millimetre errors
+visible to the loss: in dataset-normalized absolute units 1 mm is under 1% of
+a standard deviation of the hand's workspace position.
+
+With `constant_velocity` the reference is the constant-velocity extrapolation
+of the newest sample (position and velocity), so the HIE learns only how the
+human departs from it: near-term accuracy comes for free (extrapolation is
+hard to beat at 0.1 s), and the model's capacity goes to intent changes.
+Without it the reference is the newest position held still. Velocity
+residuals are scaled by the future label's velocity std; the past keeps the
+preprocessor's dataset normalization.
 """
 
 import torch
@@ -24,10 +32,13 @@ def _stats(dataset_stats: dict | None, key: str) -> tuple[Tensor, Tensor] | None
 class IntentFrame(nn.Module):
     """Buffers (saved with the policy): the track's and the future label's mean/std, and the position scale."""
 
-    def __init__(self, dataset_stats: dict | None, track_key: str, future_key: str, position_scale: float):
+    def __init__(self, dataset_stats: dict | None, track_key: str, future_key: str, position_scale: float,
+                 constant_velocity: bool = True, rate_hz: float = 100.0):
         super().__init__()
         if position_scale <= 0:
             raise ValueError(f"intent_position_scale must be positive, got {position_scale}")
+        if rate_hz <= 0:
+            raise ValueError(f"intent_rate_hz must be positive, got {rate_hz}")
         identity = (torch.zeros(6), torch.ones(6))  # replaced by the saved buffers when loading
         track = _stats(dataset_stats, track_key) or identity
         future = _stats(dataset_stats, future_key) or track
@@ -37,10 +48,20 @@ class IntentFrame(nn.Module):
         self.register_buffer("future_mean", future[0].clone())
         self.register_buffer("future_std", future[1].clone())
         self.position_scale = position_scale
+        self.constant_velocity, self.rate_hz = constant_velocity, rate_hz
 
     def anchor(self, past: Tensor) -> Tensor:
-        """Newest track position in metres, (B, 3), from the normalized past (B, T, C >= 3)."""
-        return past[:, -1, :3] * self.track_std[:3] + self.track_mean[:3]
+        """Newest track sample [x, xdot] in metres and m/s, (B, 6), from the normalized past (B, T, C >= 6)."""
+        return past[:, -1, :6] * self.track_std + self.track_mean
+
+    def reference(self, anchor: Tensor, steps: int) -> Tensor:
+        """Anchor (..., B, 6) -> the reference future (..., B, steps, 6) the model's output is relative to."""
+        position, velocity = anchor[..., None, :3], anchor[..., None, 3:6]
+        if not self.constant_velocity:
+            return torch.cat([position, self.future_mean[3:].expand_as(velocity)], -1).expand(
+                *anchor.shape[:-1], steps, 6)
+        t = torch.arange(1, steps + 1, device=anchor.device, dtype=anchor.dtype).unsqueeze(-1) / self.rate_hz
+        return torch.cat([position + t * velocity, velocity.expand(*anchor.shape[:-1], steps, 3)], -1)
 
     def past(self, past: Tensor) -> Tensor:
         """(B, T, C) normalized -> the same with positions as scaled displacements from the newest one."""
@@ -48,13 +69,11 @@ class IntentFrame(nn.Module):
         return torch.cat([positions, past[..., 3:]], dim=-1)
 
     def encode_future(self, future: Tensor, anchor: Tensor) -> Tensor:
-        """(B, T, 6) metres, m/s -> model units."""
-        positions = (future[..., :3] - anchor.unsqueeze(-2)) / self.position_scale
-        velocities = (future[..., 3:] - self.future_mean[3:]) / self.future_std[3:]
-        return torch.cat([positions, velocities], dim=-1)
+        """(B, T, 6) metres, m/s, with the anchor (B, 6) -> model units."""
+        residual = future - self.reference(anchor, future.shape[-2])
+        return torch.cat([residual[..., :3] / self.position_scale, residual[..., 3:] / self.future_std[3:]], -1)
 
     def decode_future(self, y: Tensor, anchor: Tensor) -> Tensor:
-        """Model units (..., B, T, 6) with anchor broadcastable to (..., B, 1, 3) -> metres, m/s."""
-        positions = y[..., :3] * self.position_scale + anchor.unsqueeze(-2)
-        velocities = y[..., 3:] * self.future_std[3:] + self.future_mean[3:]
-        return torch.cat([positions, velocities], dim=-1)
+        """Model units (..., B, T, 6) with the anchor (..., B, 6) -> metres, m/s."""
+        scaled = torch.cat([y[..., :3] * self.position_scale, y[..., 3:] * self.future_std[3:]], -1)
+        return scaled + self.reference(anchor, y.shape[-2])

@@ -9,6 +9,7 @@ One forward pass, as in the paper's Fig. 2:
     [task, views, state, force] -> mode head -> mode logits
     mode selects X (physical: EE motion + force, else: hand track) -> HIE -> Z -> Z token
     [task, views, state, force, Z, action] -> causal Transformer -> action token -> MLP -> chunk
+    chunk + current pose from the state -> set-points (state-anchored actions)
 """
 
 from dataclasses import dataclass
@@ -21,6 +22,7 @@ from .encoders.force import ForceEncoder
 from .encoders.language import TextEncoder
 from .encoders.state import StateEncoder
 from .encoders.vision import FiLMResNetEncoder
+from .action_anchor import ActionAnchor
 from .heads import ActionHead, ModeHead
 from .intent import HumanIntentEncoder, IntentOutput
 from .intent_frame import IntentFrame
@@ -66,7 +68,8 @@ class IDAGCNetwork(nn.Module):
                 decoder_layers=config.intent_decoder_layers, latent_dim=config.latent_dim, dropout=config.dropout,
             )
             self.intent_frame = IntentFrame(dataset_stats, config.intent_track_key, config.future_key,
-                                            config.intent_position_scale)
+                                            config.intent_position_scale, config.intent_cv_residual,
+                                            config.intent_rate_hz)
             self.z_token = nn.Linear(config.latent_dim, d)
         else:
             self.intent = self.intent_frame = None
@@ -74,6 +77,8 @@ class IDAGCNetwork(nn.Module):
         self.trunk = CausalTransformer(d, config.n_heads, config.n_layers, config.dim_feedforward, config.dropout,
                                        max_tokens=num_obs_tokens + int(config.use_intent) + 1)
         self.action_head = ActionHead(d, config.head_hidden_dim, config.chunk_size, config.action_dim)
+        self.action_anchor = (ActionAnchor(dataset_stats, config.state_key, "action", config.action_anchor_state_indices)
+                              if config.action_anchor_state_indices else None)
 
     def encode_observation(self, batch: dict[str, Tensor]) -> Tensor:
         """[task, views..., state, force] tokens: (B, N_obs, D)."""
@@ -99,7 +104,7 @@ class IDAGCNetwork(nn.Module):
         return torch.stack(tokens, dim=1)
 
     def intent_input(self, batch: dict[str, Tensor], mode: Tensor) -> tuple[Tensor, Tensor]:
-        """(HIE past input X in the intent frame (B, T_obs, 12), anchor position in metres (B, 3))."""
+        """(HIE past input X in the intent frame (B, T_obs, 12), newest track sample in metres, m/s (B, 6))."""
         cfg = self.config
         past = gated_intent_input(mode, batch[cfg.intent_track_key], batch[cfg.force_key] if cfg.use_force else None)
         return self.intent_frame.past(past), self.intent_frame.anchor(past)
@@ -131,4 +136,7 @@ class IDAGCNetwork(nn.Module):
             tokens.append(self.z_token(intent.z).unsqueeze(1))
         tokens.append(self.action_token.expand(obs_tokens.shape[0], -1, -1))
         features = self.trunk(torch.cat(tokens, dim=1))
-        return NetworkOutput(self.action_head(features[:, -1]), mode_logits, mode, intent, target)
+        actions = self.action_head(features[:, -1])
+        if self.action_anchor is not None:
+            actions = self.action_anchor(actions, batch[self.config.state_key])
+        return NetworkOutput(actions, mode_logits, mode, intent, target)

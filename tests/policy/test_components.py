@@ -166,12 +166,17 @@ def test_mode_gating_adds_force_in_physical_interaction_only():
     assert not gated_intent_input(mode, track, None)[:, :, 6:].any()  # without force the slot stays zero
 
 
-def test_intent_frame_round_trip_and_translation_invariance():
+INTENT_STATS = {
+    "observation.human": {"mean": [0.4, 0.1, 0.3, 0, 0, 0], "std": [0.1, 0.2, 0.05, 0.3, 0.3, 0.3]},
+    "intent.future": {"mean": [0.4, 0.1, 0.3, 0.01, 0, 0], "std": [0.1, 0.2, 0.05, 0.2, 0.2, 0.1]},
+}
+
+
+@pytest.mark.parametrize("constant_velocity", [True, False])
+def test_intent_frame_round_trip_and_translation_invariance(constant_velocity):
     from lerobot_policy_idagc.intent_frame import IntentFrame
 
-    stats = {"observation.human": {"mean": [0.4, 0.1, 0.3, 0, 0, 0], "std": [0.1, 0.2, 0.05, 0.3, 0.3, 0.3]},
-             "intent.future": {"mean": [0.4, 0.1, 0.3, 0.01, 0, 0], "std": [0.1, 0.2, 0.05, 0.2, 0.2, 0.1]}}
-    frame = IntentFrame(stats, "observation.human", "intent.future", position_scale=0.05)
+    frame = IntentFrame(INTENT_STATS, "observation.human", "intent.future", 0.05, constant_velocity)
     past = torch.randn(2, 50, 12)
     anchor = frame.anchor(past)
     future = torch.randn(2, 100, 6)
@@ -184,7 +189,47 @@ def test_intent_frame_round_trip_and_translation_invariance():
     torch.testing.assert_close(frame.past(shifted), frame.past(past))
     torch.testing.assert_close(frame.encode_future(moved, frame.anchor(shifted)), frame.encode_future(future, anchor))
     with pytest.raises(ValueError, match="position_scale"):
-        IntentFrame(stats, "observation.human", "intent.future", position_scale=0.0)
+        IntentFrame(INTENT_STATS, "observation.human", "intent.future", position_scale=0.0)
+
+
+def test_intent_frame_zero_output_is_the_constant_velocity_extrapolation():
+    from lerobot_policy_idagc.baselines.constant_velocity import ConstantVelocityBaseline
+    from lerobot_policy_idagc.intent_frame import IntentFrame
+
+    frame = IntentFrame(INTENT_STATS, "observation.human", "intent.future", 0.05, constant_velocity=True)
+    past = torch.randn(3, 50, 12)
+    metres = past[..., :6] * frame.track_std + frame.track_mean  # the track in dataset units
+    expected = ConstantVelocityBaseline().predict(metres.numpy())
+    decoded = frame.decode_future(torch.zeros(3, 100, 6), frame.anchor(past))
+    torch.testing.assert_close(decoded, torch.from_numpy(expected), atol=1e-5, rtol=0)
+    # A hand that really moves at constant velocity is a zero residual: nothing left to learn.
+    torch.testing.assert_close(frame.encode_future(torch.from_numpy(expected), frame.anchor(past)),
+                               torch.zeros(3, 100, 6), atol=1e-4, rtol=0)
+    # Without the residual, zero output means the newest position held still.
+    still = IntentFrame(INTENT_STATS, "observation.human", "intent.future", 0.05, constant_velocity=False)
+    held = still.decode_future(torch.zeros(3, 100, 6), still.anchor(past))
+    torch.testing.assert_close(held[..., :3], metres[:, -1:, :3].expand(3, 100, 3))
+
+
+def test_action_anchor_zero_offsets_hold_the_current_pose():
+    from lerobot_policy_idagc.action_anchor import ActionAnchor
+
+    stats = {"observation.state": {"mean": torch.linspace(-1, 1, 13), "std": torch.linspace(0.1, 2, 13)},
+             "action": {"mean": torch.tensor([0.4, 0.0, 0.3, 0.0, 0.0, 0.1, 0.5]),
+                        "std": torch.tensor([0.1, 0.2, 0.05, 0.1, 0.1, 0.3, 0.5])}}
+    anchor = ActionAnchor(stats, "observation.state", "action", [7, 8, 9, 10, 11, 12])
+    state = torch.randn(4, 13)
+    actions = anchor(torch.zeros(4, 10, 7), state)
+    # Back in dataset units the anchored set-point of every chunk step is the state's pose.
+    pose = state[:, 7:13] * stats["observation.state"]["std"][7:13] + stats["observation.state"]["mean"][7:13]
+    set_points = actions[..., :6] * stats["action"]["std"][:6] + stats["action"]["mean"][:6]
+    torch.testing.assert_close(set_points, pose.unsqueeze(1).expand(4, 10, 6))
+    assert not actions[..., 6].any(), "the gripper command stays absolute"
+    stats["action"]["std"][4] = 0.0  # a dimension the data never varies stays absolute too
+    constant = ActionAnchor(stats, "observation.state", "action", [7, 8, 9, 10, 11, 12])(torch.zeros(4, 10, 7), state)
+    assert not constant[..., 4].any() and torch.isfinite(constant).all()
+    offsets = torch.randn(4, 10, 7)
+    torch.testing.assert_close(anchor(offsets, state) - actions, offsets)  # offsets add in normalized units
 
 
 def test_vision_encoder_loads_a_local_torchvision_weights_file(tmp_path):

@@ -143,6 +143,15 @@ def test_missing_required_feature_is_an_error_naming_it(reduced_dataset_root, bu
         build_tiny_policy(reduced_dataset_root, use_force=False)
 
 
+def test_action_anchor_outside_the_state_is_an_error_naming_the_fix(synthetic_dataset_root, build_tiny_policy):
+    with pytest.raises(ValueError, match=r"outside the 13-D state.*action_anchor_state_indices=\[\]"):
+        build_tiny_policy(synthetic_dataset_root, action_anchor_state_indices=[7, 8, 13])
+    with pytest.raises(ValueError, match="use_state"):
+        build_tiny_policy(synthetic_dataset_root, use_state=False)
+    policy, *_ = build_tiny_policy(synthetic_dataset_root, use_state=False, action_anchor_state_indices=[])
+    assert policy.network.action_anchor is None
+
+
 @pytest.mark.parametrize("switches", [
     dict(use_force=False, use_human_track=False),  # one camera, no force, no hand track, no labels
     dict(use_force=False, use_intent=False, use_mode_head=False),  # LIBERO-like: vision, language, state
