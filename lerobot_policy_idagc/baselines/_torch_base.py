@@ -2,7 +2,9 @@
 
 They all work in a frame anchored at the window's last position (translation
 invariance), with per-channel standardisation fitted on the training set, and
-minimise the masked MSE of the future [x - x_now, xdot].
+minimise a weighted MSE: by default that of the future [x - x_now, xdot],
+weighted by the future mask; a subclass may train on other (input, target,
+weight) rows of each window through `_training_data`.
 """
 
 from __future__ import annotations
@@ -55,32 +57,38 @@ class TorchBaseline:
         """(B, T_obs, C) normalised -> (B, horizon, 6) normalised relative future."""
         return self.net(xn)
 
+    def _training_data(self, X: np.ndarray, Y: np.ndarray, mask: np.ndarray):
+        """(inputs, targets, weights) per window, unnormalised: the loss is the weight-averaged MSE of
+        `_forward(inputs)` against targets. Default: the relative window, its relative future, the future mask."""
+        Xr, Yr, _ = to_relative(X, Y)
+        return Xr, Yr, mask
+
     # -- common ---------------------------------------------------------
     def fit(self, X, Y, mask=None, progress: bool = False):
         X, Y = np.asarray(X, np.float32), np.asarray(Y, np.float32)[:, : self.horizon]
         mask = np.ones(Y.shape[:2], np.float32) if mask is None else np.asarray(mask, np.float32)[:, : self.horizon]
-        Xr, Yr, _ = to_relative(X, Y)
-        self.x_norm, self.y_norm = Standardizer(Xr), Standardizer(Yr)
+        inputs, targets, weights = self._training_data(X, Y, mask)
+        self.x_norm, self.y_norm = Standardizer(inputs), Standardizer(targets)
         torch.manual_seed(self.seed)
         self.net = self._build(X.shape[-1], X.shape[1])
         opt = torch.optim.Adam(self.net.parameters(), lr=self.lr)
-        xs = torch.from_numpy(self.x_norm(Xr))
-        ys = torch.from_numpy(self.y_norm(Yr))
-        ms = torch.from_numpy(mask)
+        xs = torch.from_numpy(self.x_norm(inputs))
+        ys = torch.from_numpy(self.y_norm(targets))
+        ws = torch.from_numpy(weights)
         gen = torch.Generator().manual_seed(self.seed)
         self.net.train()
         for _ in tqdm(range(self.epochs), desc=type(self).__name__, disable=not progress):
             for idx in torch.randperm(len(xs), generator=gen).split(self.batch_size):
-                loss = self._loss(xs[idx], ys[idx], ms[idx])
+                loss = self._loss(xs[idx], ys[idx], ws[idx])
                 opt.zero_grad()
                 loss.backward()
                 opt.step()
         self.net.eval()
         return self
 
-    def _loss(self, xn, yn, m):
+    def _loss(self, xn, yn, w):
         err = ((self._forward(xn) - yn) ** 2).mean(-1)
-        return (err * m).sum() / m.sum().clamp(min=1.0)
+        return (err * w).sum() / w.sum().clamp(min=1.0)
 
     def _to_absolute(self, yn: torch.Tensor, p0: np.ndarray) -> np.ndarray:
         y = self.y_norm.inverse(yn.detach().numpy())

@@ -2,15 +2,16 @@
 
 The network maps the current [xdot, f] to the next step's [x - x_now, xdot];
 it is trained on every consecutive pair inside the history windows (and the
-step from the window into the future), then rolled out autoregressively with
-the force held at its last reading (the future force is unknown).
+step from the window into the future), `batch_size` windows' pairs per step,
+then rolled out autoregressively with the force held at its last reading (the
+future force is unknown).
 """
 
 import numpy as np
 import torch
 from torch import nn
 
-from ._torch_base import Standardizer, TorchBaseline
+from ._torch_base import TorchBaseline
 
 
 class MLPRolloutBaseline(TorchBaseline):
@@ -18,28 +19,15 @@ class MLPRolloutBaseline(TorchBaseline):
         h = self.hidden
         return nn.Sequential(nn.Linear(n_channels - 3, h), nn.ReLU(), nn.Linear(h, h), nn.ReLU(), nn.Linear(h, 6))
 
-    def fit(self, X, Y, mask=None, progress: bool = False):
-        X, Y = np.asarray(X, np.float32), np.asarray(Y, np.float32)
+    def _training_data(self, X, Y, mask):
         # Sequence = window followed by the first future step (its force is not known: reuse the last).
         first = np.concatenate([Y[:, :1], X[:, -1:, 6:]], axis=-1)
         seq = np.concatenate([X, first], axis=1)
-        inputs = seq[:, :-1, 3:].reshape(-1, X.shape[-1] - 3)
-        targets = np.concatenate([np.diff(seq[..., :3], axis=1), seq[:, 1:, 3:6]], axis=-1).reshape(-1, 6)
-        self.x_norm, self.y_norm = Standardizer(inputs), Standardizer(targets)
-        torch.manual_seed(self.seed)
-        self.net = self._build(X.shape[-1], X.shape[1])
-        opt = torch.optim.Adam(self.net.parameters(), lr=self.lr)
-        xs, ys = torch.from_numpy(self.x_norm(inputs)), torch.from_numpy(self.y_norm(targets))
-        gen = torch.Generator().manual_seed(self.seed)
-        self.net.train()
-        for _ in range(self.epochs):
-            for idx in torch.randperm(len(xs), generator=gen).split(self.batch_size * 16):
-                loss = ((self.net(xs[idx]) - ys[idx]) ** 2).mean()
-                opt.zero_grad()
-                loss.backward()
-                opt.step()
-        self.net.eval()
-        return self
+        inputs = seq[:, :-1, 3:]
+        targets = np.concatenate([np.diff(seq[..., :3], axis=1), seq[:, 1:, 3:6]], axis=-1)
+        # Steps inside the window are observed; the step into the future counts only where it is valid.
+        weights = np.concatenate([np.ones((len(X), X.shape[1] - 1), np.float32), mask[:, :1]], axis=1)
+        return inputs, targets, weights
 
     def predict(self, X) -> np.ndarray:
         if self.net is None:

@@ -5,8 +5,10 @@
 
 Every stage is a real CLI call (`ur5hrc-record`, `lerobot-train`,
 `lerobot-eval`) or an in-process evaluation, logged in OUT/commands.json with
-its log file. A stage whose output exists is not run again, so an interrupted
-report resumes where it stopped (`--fresh` starts over).
+its log file. One episode split (OUT/split.json) serves every stage: the
+policies and the intent baselines train on its train episodes only. A stage
+whose output exists is not run again, so an interrupted report resumes where it
+stopped (`--fresh` starts over).
 """
 
 from __future__ import annotations
@@ -22,12 +24,14 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from . import plots
-from .intent_data import read_manifest
+from .intent_data import episode_profiles, read_manifest, split_episodes
 from .runner import Runner, StageFailed
 from .sizes import SIZES, TASKS, RunSize, slug
 from .train_log import parse_train_log
 
 REPO_ID = "local/ur5hrc_report"
+TEST_FRACTION, SPLIT_SEED = 0.2, 0
+INTENT_METHOD = "IDAGC"  # the method whose checkpoint the intent and pHRI stages read
 
 
 def stage_record(runner: Runner, size: RunSize, out: Path) -> Path:
@@ -46,15 +50,53 @@ def stage_record(runner: Runner, size: RunSize, out: Path) -> Path:
     return root
 
 
-def stage_train(runner: Runner, size: RunSize, out: Path, root: Path, method: str, device: str) -> Path:
+def stage_split(runner: Runner, size: RunSize, out: Path, root: Path) -> dict:
+    """OUT/split.json, recomputed from the dataset each run (cheap) and rewritten only when it changes."""
+    path = out / "split.json"
+    try:
+        split = split_episodes(episode_profiles(root), TEST_FRACTION, SPLIT_SEED, size.held_out_profile)
+    except ValueError as err:  # too few episodes to train on: say so like a failed command
+        raise StageFailed(f"stage 'split' failed: {err}") from err
+    if not path.is_file() or json.loads(path.read_text()) != split:
+        path.write_text(json.dumps(split, indent=1) + "\n")
+        runner.note("split", f"in-process: split_episodes of {root} ({len(split['train_episodes'])} train, "
+                             f"{len(split['test_episodes'])} test, {len(split['held_out_episodes'])} held out) "
+                             f"-> {path}", 0.0)
+    return split
+
+
+def _trained_episodes(checkpoint: Path) -> list[int] | None:
+    config = checkpoint / "train_config.json"
+    return json.loads(config.read_text())["dataset"].get("episodes") if config.is_file() else None
+
+
+def _drop_results_of(out: Path, method: str) -> None:
+    """Remove a method's run dir and everything computed from its checkpoint, so none of it outlives a retraining."""
+    stale = [out / "train" / slug(method), out / "eval" / slug(method)]
+    if method == INTENT_METHOD:
+        stale += [out / "intent.json", out / "phri.json"]
+    for path in stale:
+        if path.is_dir():
+            shutil.rmtree(path)
+        elif path.exists():
+            path.unlink()
+
+
+def stage_train(runner: Runner, size: RunSize, out: Path, root: Path, method: str, device: str,
+                train_episodes: list[int]) -> Path:
+    """A checkpoint trained on exactly `train_episodes`: one from an earlier run is kept only if it was."""
     run_dir = out / "train" / slug(method)
     checkpoint = run_dir / "checkpoints" / "last" / "pretrained_model"
     if (checkpoint / "model.safetensors").is_file():
-        return checkpoint
-    if run_dir.exists():
-        shutil.rmtree(run_dir)  # an unfinished run without a checkpoint: lerobot-train wants a new dir
+        trained_on = _trained_episodes(checkpoint)
+        if trained_on == train_episodes:
+            return checkpoint
+        runner.note(f"drop_{slug(method)}", f"retrain {method}: its checkpoint trained on episodes "
+                                            f"{trained_on or 'all'}, not split.json's train episodes", 0.0)
+    _drop_results_of(out, method)  # also an unfinished run's dir: lerobot-train wants a new one
     runner.run(f"train_{slug(method)}", [
         "lerobot-train", *size.train_flags(method), f"--dataset.repo_id={REPO_ID}", f"--dataset.root={root}",
+        f"--dataset.episodes=[{','.join(map(str, train_episodes))}]",
         "--dataset.use_imagenet_stats=false", f"--output_dir={run_dir}", f"--steps={size.train_steps}",
         f"--batch_size={size.batch_size}", "--num_workers=0" if device == "cpu" else "--num_workers=4",
         f"--save_freq={size.train_steps}", f"--log_freq={max(1, size.train_steps // 30)}",
@@ -83,34 +125,41 @@ def stage_eval(runner: Runner, size: RunSize, out: Path, checkpoint: Path, metho
     return success
 
 
-def stage_methods(runner: Runner, size: RunSize, out: Path, root: Path, device: str) -> tuple[dict, dict]:
+def stage_methods(runner: Runner, size: RunSize, out: Path, root: Path, split: dict,
+                  device: str) -> tuple[dict, dict]:
     """Train and evaluate every method of the run: ({method: checkpoint}, {method: {task: success %}})."""
     checkpoints, success = {}, {}
     for method in tqdm(size.methods, desc="methods", unit="method", leave=False):
-        checkpoints[method] = stage_train(runner, size, out, root, method, device)
+        checkpoints[method] = stage_train(runner, size, out, root, method, device, split["train_episodes"])
         success[method] = stage_eval(runner, size, out, checkpoints[method], method, device)
     return checkpoints, success
 
 
-def stage_intent(runner: Runner, size: RunSize, out: Path, root: Path, checkpoint: Path, device: str) -> dict:
+def stage_intent(runner: Runner, size: RunSize, out: Path, root: Path, split: dict, checkpoint: Path,
+                 device: str) -> dict:
+    """Table II on split.json: every predictor trains on its train episodes and is scored on the test episodes
+    and, as their own slice, the held-out profile's episodes."""
     result_path = out / "intent.json"
-    if result_path.is_file():
+    if result_path.is_file() and json.loads(result_path.read_text()).get("split") == split:
         return json.loads(result_path.read_text())
     from ..baselines import ALL_BASELINES
     from .hie import HIEPredictor
-    from .intent_data import load_intent_set, split
+    from .intent_data import load_intent_set
     from .intent_eval import evaluate, predict
 
     start = time.time()
     data = load_intent_set(root)
-    train, test = split(data, 0.2, seed=0)
+    train, test = data.of_episodes(split["train_episodes"]), data.of_episodes(split["test_episodes"])
+    held_out = data.of_episodes(split["held_out_episodes"])
     predictors = {"IDAGC (HIE)": HIEPredictor(checkpoint, REPO_ID, root, device)}
     for name, cls in ALL_BASELINES.items():
         predictors[name] = cls() if name == "constant_velocity" else cls(epochs=size.intent_epochs)
-    rows = evaluate(predictors, train, test)
+    scored = data.of_episodes(split["test_episodes"] + split["held_out_episodes"])
+    rows = evaluate(predictors, train, scored, split["held_out_profile"])
     example = _intent_example(test, predictors, predict)
-    runner.note("intent", f"in-process: Table II on {root} (80/20 episode split, seed 0)", time.time() - start)
-    result = {"rows": rows, "train_frames": len(train), "test_frames": len(test), "example": example}
+    runner.note("intent", f"in-process: Table II on {root}, episodes of {out / 'split.json'}", time.time() - start)
+    result = {"rows": rows, "train_frames": len(train), "test_frames": len(test), "held_out_frames": len(held_out),
+              "example": example, "split": split}
     result_path.write_text(json.dumps(result, indent=1) + "\n")
     return result
 
@@ -153,9 +202,25 @@ def _table(rows: list[dict], columns: list[str]) -> str:
     return "\n".join(lines)
 
 
+def _held_out_section(intent: dict, columns: list[str]) -> str:
+    """Table II rows of the profile held out of training, or why there are none."""
+    from .intent_eval import held_out_slice
+
+    split = intent["split"]
+    profile, episodes = split["held_out_profile"], split["held_out_episodes"]
+    if not profile:
+        return "No human profile was held out of training in this run."
+    if not episodes:
+        return f"Skipped: the dataset has no episode of the held-out profile {profile} (too few episodes recorded)."
+    rows = [r for r in intent["rows"] if r["slice"] == held_out_slice(profile)]
+    return (f"No policy or baseline trained on the {profile} human profile (episodes {episodes}, "
+            f"{intent['held_out_frames']} frames), so this slice measures generalisation to an unseen human.\n\n"
+            + _table(rows, columns))
+
+
 def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, success: dict, intent: dict,
                  phri: dict) -> Path:
-    from .intent_eval import ratio_to_best_baseline
+    from .intent_eval import held_out_slice, ratio_to_best_baseline
     from .phri_eval import markdown_table, plot_phri
 
     report_dir.mkdir(parents=True, exist_ok=True)
@@ -181,7 +246,9 @@ def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, success
                    "fde_0.5s_mm", "ade_1s_mm", "fde_1s_mm", "min_ade_1s_mm"]
     main_slices = [r for r in intent["rows"] if r["slice"] in ("all", "after intent change")]
     profile_rows = [r for r in intent["rows"] if r["slice"].startswith("profile")]
-    ratios = ratio_to_best_baseline(intent["rows"], "IDAGC (HIE)")
+    split = intent["split"]
+    held_out = held_out_slice(split["held_out_profile"]) if split["held_out_profile"] else None
+    ratios = ratio_to_best_baseline([r for r in intent["rows"] if r["slice"] != held_out], "IDAGC (HIE)")
     commands = json.loads((out / "commands.json").read_text()) if (out / "commands.json").is_file() else []
     last_loss = train_rows[-1] if train_rows else {}
 
@@ -196,9 +263,14 @@ Outputs and logs: `{out}`. Every number below comes from the commands listed at 
 
 {_table(dataset_rows, ["task", "episodes", "frames", "profiles"])}
 
+Episodes split whole (`{out / "split.json"}`, seed {split["seed"]}): {len(split["train_episodes"])} train,
+{len(split["test_episodes"])} test, {len(split["held_out_episodes"])} of the held-out profile
+({split["held_out_profile"] or "none"}). Every policy and intent baseline trains on the train episodes only.
+
 ## Training
 
-`lerobot-train --policy.type=idagc`, {size.train_steps} steps, batch {size.batch_size}.
+`lerobot-train --policy.type=idagc --dataset.episodes=<train episodes>`, {size.train_steps} steps,
+batch {size.batch_size}.
 Last logged: {", ".join(f"{k} {v:.4g}" for k, v in last_loss.items() if k != "step")} at step {last_loss.get("step", "-")}.
 
 ![losses](train_loss.png)
@@ -214,7 +286,8 @@ Every method trained with the same data, steps and batch size.
 
 ## Intent estimation (the paper's Table II)
 
-Frames of the held-out 20% of episodes ({intent["test_frames"]} test, {intent["train_frames"]} train).
+Frames of the test episodes ({intent["test_frames"]} test, {intent["train_frames"]} train frames; the held-out
+profile's episodes are apart, below).
 Errors in mm: e_avg / e_max over every valid future step (100 Hz, 1 s horizon); ADE/FDE at 0.1, 0.5, 1.0 s;
 minADE over 20 samples where the method samples. "after intent change": frames within 1 s after the scripted
 human changed intent.
@@ -227,6 +300,10 @@ HIE e_avg / best baseline e_avg: {", ".join(f"{k}: {v:.2f}" for k, v in sorted(r
 Per human profile:
 
 {_table(profile_rows, ["method", "slice", "frames", "e_avg_mm", "e_max_mm", "ade_1s_mm", "fde_1s_mm"])}
+
+Held-out human profile:
+
+{_held_out_section(intent, metric_cols)}
 
 ![intent example](intent_example.png)
 
@@ -272,7 +349,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.fresh and out.exists():
         shutil.rmtree(out)
     runner = Runner(out)
-    with tqdm(total=5, desc="idagc-report", unit="stage") as bar:
+    with tqdm(total=6, desc="idagc-report", unit="stage") as bar:
 
         def stage(name, fn, *fn_args):
             bar.set_postfix_str(name)
@@ -282,9 +359,11 @@ def main(argv: list[str] | None = None) -> int:
 
         try:
             root = stage("record", stage_record, runner, size, out)
-            checkpoints, success = stage("train + eval", stage_methods, runner, size, out, root, args.device)
-            intent = stage("intent", stage_intent, runner, size, out, root, checkpoints["IDAGC"], args.device)
-            phri = stage("pHRI", stage_phri, runner, size, out, checkpoints["IDAGC"], args.device)
+            split = stage("split", stage_split, runner, size, out, root)
+            checkpoints, success = stage("train + eval", stage_methods, runner, size, out, root, split, args.device)
+            checkpoint = checkpoints[INTENT_METHOD]
+            intent = stage("intent", stage_intent, runner, size, out, root, split, checkpoint, args.device)
+            phri = stage("pHRI", stage_phri, runner, size, out, checkpoint, args.device)
             path = stage("write", write_report, args.report_dir, out, size, root, success, intent, phri)
         except StageFailed as err:
             print(f"idagc-report: {err}", file=sys.stderr)

@@ -39,6 +39,9 @@ class IntentSet:
     def subset(self, keep: np.ndarray) -> "IntentSet":
         return IntentSet(**{name: getattr(self, name)[keep] for name in self.__dataclass_fields__})
 
+    def of_episodes(self, episodes) -> "IntentSet":
+        return self.subset(np.isin(self.episode, np.asarray(episodes, dtype=np.int64)))
+
     def __len__(self) -> int:
         return len(self.X)
 
@@ -78,13 +81,23 @@ def load_intent_set(root: str | Path) -> IntentSet:
     )
 
 
-def split(data: IntentSet, test_fraction: float = 0.2, seed: int = 0,
-          held_out_profile: str | None = None) -> tuple[IntentSet, IntentSet]:
-    """(train, test) by whole episodes; a held-out profile goes to test only and never to train."""
-    test = episode_split(data.episode, test_fraction, seed)
-    if held_out_profile:
-        if held_out_profile not in set(data.profile):
-            raise ValueError(f"profile {held_out_profile!r} is not in the dataset (has {sorted(set(data.profile))})")
-        held = data.profile == held_out_profile
-        return data.subset(~test & ~held), data.subset(test | held)
-    return data.subset(~test), data.subset(test)
+def episode_profiles(root: str | Path) -> dict[int, str]:
+    """{episode index: human profile, "" when unknown} of every episode of the dataset at `root`."""
+    episodes = np.unique(load_columns(root, ["episode_index"])["episode_index"])
+    facts = _episode_facts(Path(root))
+    return {int(e): facts.get(int(e), {}).get("human_profile", "") for e in episodes}
+
+
+def split_episodes(profiles: dict[int, str], test_fraction: float = 0.2, seed: int = 0,
+                   held_out_profile: str | None = None) -> dict:
+    """The run's one split, by whole episodes: a seeded `test_fraction` of the other profiles' episodes to test,
+    the rest to train, and every episode of `held_out_profile` to neither (its own evaluation slice)."""
+    held = sorted(e for e, p in profiles.items() if held_out_profile and p == held_out_profile)
+    rest = np.array(sorted(set(profiles) - set(held)), dtype=np.int64)
+    if len(rest) < 2:  # one episode to train on, one to test on
+        raise ValueError(f"{len(profiles)} episodes, {len(held)} of them of the held-out profile "
+                         f"{held_out_profile!r}: at least 2 others are needed (record more, or hold out no profile)")
+    test = episode_split(rest, test_fraction, seed)
+    return {"train_episodes": rest[~test].tolist(), "test_episodes": rest[test].tolist(),
+            "held_out_profile": held_out_profile, "held_out_episodes": held,
+            "test_fraction": test_fraction, "seed": seed}

@@ -3,9 +3,9 @@
 A predictor has `fit(X, Y, mask)` and `predict(X) -> (N, T_fut, 6)`, and may
 have `sample(X, k) -> (K, N, T_fut, 6)` (then minADE_K is reported). One that
 needs whole frames (the policy's HIE) has `predict_frames(IntentSet)` and
-`sample_frames(IntentSet, k)` instead. Slices:
-all test frames, the frames within 1 s after an intent change, each human
-profile; the caller runs it again with a held-out profile for generalisation.
+`sample_frames(IntentSet, k)` instead. Slices: all test frames, the frames
+within 1 s after an intent change, each human profile, and apart from these
+the episodes of a profile held out of training (generalisation to a new human).
 """
 
 from __future__ import annotations
@@ -20,17 +20,29 @@ RATE_HZ = 100.0
 MIN_ADE_SAMPLES = 20
 
 
-def slices(test: IntentSet) -> dict[str, np.ndarray]:
-    out = {"all": np.ones(len(test), bool), "after intent change": test.after_change}
-    for profile in sorted(set(test.profile) - {""}):
+def held_out_slice(profile: str) -> str:
+    return f"held-out profile {profile}"
+
+
+def slices(test: IntentSet, held_out_profile: str | None = None) -> dict[str, np.ndarray]:
+    """{slice: frame mask}; the in-distribution slices leave out the held-out profile's frames."""
+    held = test.profile == held_out_profile if held_out_profile else np.zeros(len(test), bool)
+    seen = ~held
+    out = {"all": seen, "after intent change": seen & test.after_change}
+    for profile in sorted(set(test.profile[seen]) - {""}):
         out[f"profile {profile}"] = test.profile == profile
+    if held_out_profile:
+        out[held_out_slice(held_out_profile)] = held
     return {name: keep for name, keep in out.items() if keep.any()}
 
 
-def evaluate(predictors: dict, train: IntentSet, test: IntentSet, progress: bool = True) -> list[dict]:
+def evaluate(predictors: dict, train: IntentSet, test: IntentSet, held_out_profile: str | None = None,
+             progress: bool = True) -> list[dict]:
     """One row per (method, slice): the metrics of intent_metrics plus the frame count."""
+    if held_out_profile and held_out_profile in set(train.profile):
+        raise ValueError(f"the held-out profile {held_out_profile!r} is in the training frames")
     rows = []
-    groups = slices(test)
+    groups = slices(test, held_out_profile)
     for name, predictor in tqdm(predictors.items(), desc="intent predictors", disable=not progress):
         predictor.fit(train.X, train.Y, train.mask)
         pred, samples = predict(predictor, test)

@@ -38,6 +38,8 @@ class RunSize:
     phri_profiles: tuple[str, ...] = ("nominal", "hesitant", "aggressive", "oscillatory", "conflicting")
     record_seed: int = 0
     eval_seed: int = 100_000  # evaluation seeds never overlap the recorded ones
+    # Human profile whose episodes no policy or baseline trains on: Table II's generalisation slice.
+    held_out_profile: str | None = "hesitant"
 
     def train_flags(self, method: str) -> list[str]:
         flags = METHODS[method]
@@ -120,6 +122,7 @@ SMOKE = RunSize(
     eval_episode_length=5,
     phri_seeds_per_profile=1,
     phri_profiles=("nominal",),
+    held_out_profile="aggressive",  # one of the six recorded episodes' profiles, so the held-out path runs
 )
 
 SIZES = {s.name: s for s in (QUICK, CPU, FULL, SMOKE)}

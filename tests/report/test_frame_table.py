@@ -53,7 +53,7 @@ def test_episode_split_keeps_episodes_whole():
 
 
 def test_intent_set_of_a_real_recording(recorded_dataset):
-    from lerobot_policy_idagc.report.intent_data import load_intent_set, split
+    from lerobot_policy_idagc.report.intent_data import episode_profiles, load_intent_set, split_episodes
 
     _, root = recorded_dataset
     data = load_intent_set(root)
@@ -63,9 +63,9 @@ def test_intent_set_of_a_real_recording(recorded_dataset):
     assert np.abs(data.X[physical, :, 6:]).sum() > 0 and not data.X[~physical, :, 6:].any()
     assert set(data.profile) - {""}, "profiles come from the side file"
     assert data.after_change.any() and not data.after_change.all()
-    train, test = split(data, 0.25, seed=0)
+    profiles = episode_profiles(root)
+    assert sorted(profiles) == sorted(set(data.episode.tolist()))
+    split = split_episodes(profiles, 0.25, seed=0)
+    train, test = data.of_episodes(split["train_episodes"]), data.of_episodes(split["test_episodes"])
     assert len(train) + len(test) == len(data)
     assert not set(train.episode) & set(test.episode)
-    some_profile = sorted(set(data.profile))[0]
-    train, test = split(data, 0.25, seed=0, held_out_profile=some_profile)
-    assert some_profile not in set(train.profile) and some_profile in set(test.profile)

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from lerobot_policy_idagc.report.intent_data import read_manifest
 from lerobot_policy_idagc.report.train_log import parse_train_log
 
 BIN = Path(sys.executable).parent
@@ -59,7 +60,7 @@ def test_every_number_traces_to_a_logged_command(smoke_report):
     out = smoke_report / "out"
     commands = json.loads((out / "commands.json").read_text())
     stages = {c["stage"] for c in commands}
-    assert {"record", "train_idagc", "intent", "phri"} <= stages
+    assert {"record", "split", "train_idagc", "intent", "phri"} <= stages
     assert {f"eval_idagc_{t}" for t in ("PHRIObstacle-v0", "RemoteHandover-v0", "GuidedPlace-v0")} <= stages
     assert all(c["exit_code"] == 0 for c in commands)
     for c in commands:
@@ -70,3 +71,21 @@ def test_every_number_traces_to_a_logged_command(smoke_report):
                             str(smoke_report / "report")], capture_output=True, text=True, timeout=300)
     assert again.returncode == 0, again.stderr[-3000:]
     assert len(json.loads((out / "commands.json").read_text())) == len(commands)
+
+
+def test_policy_and_baselines_train_on_split_json_and_the_held_out_profile_is_reported(smoke_report):
+    out = smoke_report / "out"
+    split = json.loads((out / "split.json").read_text())
+    config = json.loads((out / "train/idagc/checkpoints/last/pretrained_model/train_config.json").read_text())
+    assert config["dataset"]["episodes"] == split["train_episodes"]
+    assert json.loads((out / "intent.json").read_text())["split"] == split
+    profile_of = {e["episode_index"]: e["human_profile"] for e in read_manifest(out / "data")["episodes"]}
+    assert split["held_out_profile"] not in {profile_of[e] for e in split["train_episodes"] + split["test_episodes"]}
+    text = (smoke_report / "report" / "index.md").read_text()
+    held_out = f"held-out profile {split['held_out_profile']}"
+    if split["held_out_episodes"]:
+        held_rows = [line for line in text.splitlines() if re.match(rf"\| [^|]+ \| {held_out} \|", line)]
+        assert len(held_rows) == 5  # the HIE and four baselines
+        assert held_out not in text.split("HIE e_avg / best baseline e_avg:")[1].splitlines()[0]
+    else:
+        assert f"no episode of the held-out profile {split['held_out_profile']}" in text
