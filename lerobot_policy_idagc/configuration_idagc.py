@@ -101,6 +101,8 @@ class IDAGCConfig(PreTrainedConfig):
     # Action dimension i is predicted as an offset from state dimension action_anchor_state_indices[i]
     # (the contract: x, y, z, rx, ry, rz <- ee_x .. ee_rz); the rest absolute. [] = all absolute.
     action_anchor_state_indices: list[int] = field(default_factory=lambda: [7, 8, 9, 10, 11, 12])
+    # Unit of each anchored dimension's offset per chunk step (m, rad): step k's offset is in (k + 1) * unit.
+    action_offset_scales: list[float] = field(default_factory=lambda: [0.03, 0.03, 0.03, 0.1, 0.1, 0.1])
 
     # Human intent encoder (Transformer CVAE).
     intent_dim: int = 256
@@ -118,6 +120,15 @@ class IDAGCConfig(PreTrainedConfig):
     intent_rate_hz: float = 100.0  # sample rate of the windows and the future label
     obs_window: int = 50  # T_obs
     future_window: int = 100  # T_fut
+
+    # Intent-driven set-point: in physical interaction the position set-point of chunk step k is where the
+    # HIE predicts the human's hand k / control_rate_hz + this many seconds ahead, less the hand-to-EE offset
+    # (the experts' rule, with the predicted intent instead of the privileged one). None: the action head's.
+    # Acting only, and only with the HIE (use_intent=false switches it off).
+    # Off by default: an HIE no better than constant velocity turns it into positive velocity feedback
+    # (a set-point 0.15 s ahead of the measured motion gives K * 0.15 = 225 > D = 120 N s/m).
+    intent_setpoint_lookahead_s: float | None = None
+    control_rate_hz: float = 10.0  # policy steps per second (dataset fps): the spacing of chunk steps
 
     # Loss: alpha * KL + beta * recon + gamma * BC + mode_weight * CE.
     alpha: float = 1.0
@@ -177,6 +188,7 @@ class IDAGCConfig(PreTrainedConfig):
         if self.use_state:
             self._require(self.state_key, "use_state")
         self._validate_action_anchor()
+        self._validate_intent_setpoint()
         if self.use_force:
             self._require(self.force_key, "use_force")
         if self.use_intent:
@@ -203,6 +215,27 @@ class IDAGCConfig(PreTrainedConfig):
         if min(indices) < 0 or max(indices) >= state_dim:
             raise ValueError(f"action_anchor_state_indices {indices} lie outside the {state_dim}-D state '"
                              f"{self.state_key}': give the state index of each anchored action dimension, {fix}.")
+        if len(self.action_offset_scales) != len(indices) or min(self.action_offset_scales) <= 0:
+            raise ValueError(f"action_offset_scales needs one positive unit per anchored dimension ({len(indices)}), "
+                             f"got {self.action_offset_scales}.")
+
+    def _validate_intent_setpoint(self) -> None:
+        lookahead = self.intent_setpoint_lookahead_s
+        if lookahead is None or not self.use_intent:
+            return
+        fix = "or pass --policy.intent_setpoint_lookahead_s=null"
+        if len(self.action_anchor_state_indices) < 3:
+            raise ValueError("The intent-driven set-point needs the EE position in the state: "
+                             f"action_anchor_state_indices must anchor x, y, z, {fix}.")
+        horizon = self.future_window / self.intent_rate_hz
+        if not 0 <= lookahead < horizon:
+            raise ValueError(f"intent_setpoint_lookahead_s must lie in [0, {horizon}) s (the HIE's horizon), "
+                             f"got {lookahead}, {fix}.")
+
+    @property
+    def follows_intent(self) -> bool:
+        """Whether acting in physical interaction takes its x, y, z set-points from the HIE."""
+        return self.use_intent and self.intent_setpoint_lookahead_s is not None
 
     @property
     def intent_track_key(self) -> str:

@@ -76,6 +76,9 @@ class HumanIntentEncoder(nn.Module):
         self.z_in = nn.Linear(latent_dim, dim)
         self.decoder = _decoder_layers(dim, heads, dim_feedforward, dropout, decoder_layers)
         self.future_out = nn.Linear(dim, output_dim)
+        # Zero residual at the start: the first prediction is the frame's reference (constant velocity).
+        nn.init.zeros_(self.future_out.weight)
+        nn.init.zeros_(self.future_out.bias)
 
     def encode_past(self, past: Tensor) -> tuple[Tensor, DiagonalGaussian]:
         """(B, T_obs, input_dim) -> past features (B, T_obs, dim), prior p(Z|X)."""

@@ -96,10 +96,11 @@ class IDAGCPolicy(PreTrainedPolicy):
         gating = mode if (cfg.teacher_forced_mode_gating and mode is not None) else None
         out = self.network(batch, mode_override=gating, future=future, future_mask=future_mask)
 
-        # Behaviour cloning: squared error over the chunk, padded steps excluded.
+        # Behaviour cloning: squared error over the chunk in the head's units (anchored offsets), padding excluded.
         pad = batch.get(f"{ACTION}_is_pad")
         valid = torch.ones(out.actions.shape[:2], dtype=torch.bool, device=out.actions.device) if pad is None else ~pad
-        sq = F.mse_loss(out.actions, batch[ACTION], reduction="none").mean(-1)  # (B, chunk)
+        target = self.network.head_units(batch[ACTION], batch)
+        sq = F.mse_loss(out.head_actions, target, reduction="none").mean(-1)  # (B, chunk)
         bc = (sq * valid).sum(1) / valid.sum(1).clamp_min(1)
         per_sample = cfg.gamma * bc
         info = {"bc": bc.mean().item()}
@@ -123,9 +124,15 @@ class IDAGCPolicy(PreTrainedPolicy):
 
     @torch.inference_mode()
     def predict_action_chunk(self, batch: dict[str, Tensor], **kwargs) -> Tensor:
-        """(B, chunk, A), normalized; Z is the prior's mean and the mode head gates the HIE."""
+        """(B, chunk, A), normalized; Z is the prior's mean and the mode head gates the HIE.
+
+        In physical interaction the x, y, z set-points follow the HIE's predicted hand trajectory
+        (config.intent_setpoint_lookahead_s; None leaves every set-point to the action head).
+        """
         self.eval()
-        return self.network(batch, sample_z=False).actions
+        follow = self.config.follows_intent
+        out = self.network(batch, sample_z=False, decode_intent=follow)
+        return self.network.intent_setpoints(out, batch[self.config.state_key]) if follow else out.actions
 
     @torch.inference_mode()
     def select_action(self, batch: dict[str, Tensor], **kwargs) -> Tensor:

@@ -10,6 +10,7 @@ One forward pass, as in the paper's Fig. 2:
     mode selects X (physical: EE motion + force, else: hand track) -> HIE -> Z -> Z token
     [task, views, state, force, Z, action] -> causal Transformer -> action token -> MLP -> chunk
     chunk + current pose from the state -> set-points (state-anchored actions)
+    acting in physical interaction: x, y, z set-points from the HIE's predicted hand trajectory
 """
 
 from dataclasses import dataclass
@@ -17,7 +18,7 @@ from dataclasses import dataclass
 import torch
 from torch import Tensor, nn
 
-from .configuration_idagc import NUM_MODES, IDAGCConfig
+from .configuration_idagc import MODE_PHYSICAL, NUM_MODES, IDAGCConfig
 from .encoders.force import ForceEncoder
 from .encoders.language import TextEncoder
 from .encoders.state import StateEncoder
@@ -36,10 +37,12 @@ TASK_EMBEDDING_KEY = "observation.language.embedding"
 @dataclass
 class NetworkOutput:
     actions: Tensor  # (B, chunk, A), normalized
+    head_actions: Tensor  # (B, chunk, A), the action head's own units (offsets where anchored)
     mode_logits: Tensor | None  # (B, NUM_MODES)
     gating_mode: Tensor | None  # (B,) the mode that selected the HIE input
     intent: IntentOutput | None
     intent_target: Tensor | None = None  # (B, T_fut, 6) the label in the intent frame, when one was given
+    intent_anchor: Tensor | None = None  # (B, 6) the newest track sample the intent frame is relative to
 
 
 class IDAGCNetwork(nn.Module):
@@ -77,7 +80,8 @@ class IDAGCNetwork(nn.Module):
         self.trunk = CausalTransformer(d, config.n_heads, config.n_layers, config.dim_feedforward, config.dropout,
                                        max_tokens=num_obs_tokens + int(config.use_intent) + 1)
         self.action_head = ActionHead(d, config.head_hidden_dim, config.chunk_size, config.action_dim)
-        self.action_anchor = (ActionAnchor(dataset_stats, config.state_key, "action", config.action_anchor_state_indices)
+        self.action_anchor = (ActionAnchor(dataset_stats, config.state_key, "action", config.action_anchor_state_indices,
+                                           config.action_offset_scales)
                               if config.action_anchor_state_indices else None)
 
     def encode_observation(self, batch: dict[str, Tensor]) -> Tensor:
@@ -118,25 +122,46 @@ class IDAGCNetwork(nn.Module):
         return torch.full((batch_size,), self.config.default_mode, dtype=torch.long, device=device)
 
     def forward(self, batch: dict[str, Tensor], mode_override: Tensor | None = None, future: Tensor | None = None,
-                future_mask: Tensor | None = None, sample_z: bool = True) -> NetworkOutput:
+                future_mask: Tensor | None = None, sample_z: bool = True, decode_intent: bool = False) -> NetworkOutput:
         """mode_override (B,) gates the HIE instead of the mode head (teacher forcing in training).
 
-        `future` is the label in metres and m/s; `intent.future` of the output is in the intent frame.
+        `future` is the label in metres and m/s; `intent.future` of the output is in the intent frame,
+        decoded when a label is given or `decode_intent`.
         """
         obs_tokens = self.encode_observation(batch)
         mode_logits = self.mode_head(obs_tokens) if self.mode_head is not None else None
         tokens = [obs_tokens]
-        intent = mode = target = None
+        intent = mode = target = anchor = None
         if self.intent is not None:
             mode = self.gating_mode(mode_logits, mode_override, obs_tokens.shape[0], obs_tokens.device)
             past, anchor = self.intent_input(batch, mode)
             target = None if future is None else self.intent_frame.encode_future(future, anchor)
-            # The decoded trajectory only feeds the reconstruction loss: skip it when there is no label.
-            intent = self.intent(past, target, future_mask, sample=sample_z, decode=future is not None)
+            # The decoded trajectory feeds the reconstruction loss and the intent set-point; otherwise skip it.
+            intent = self.intent(past, target, future_mask, sample=sample_z, decode=decode_intent or future is not None)
             tokens.append(self.z_token(intent.z).unsqueeze(1))
         tokens.append(self.action_token.expand(obs_tokens.shape[0], -1, -1))
         features = self.trunk(torch.cat(tokens, dim=1))
-        actions = self.action_head(features[:, -1])
-        if self.action_anchor is not None:
-            actions = self.action_anchor(actions, batch[self.config.state_key])
-        return NetworkOutput(actions, mode_logits, mode, intent, target)
+        head = self.action_head(features[:, -1])
+        actions = head if self.action_anchor is None else self.action_anchor(head, batch[self.config.state_key])
+        return NetworkOutput(actions, head, mode_logits, mode, intent, target, anchor)
+
+    def head_units(self, actions: Tensor, batch: dict[str, Tensor]) -> Tensor:
+        """Normalized actions (B, chunk, A) in the action head's units: the behaviour-cloning target."""
+        if self.action_anchor is None:
+            return actions
+        return self.action_anchor.head_units(actions, batch[self.config.state_key])
+
+    def intent_setpoints(self, out: NetworkOutput, state: Tensor) -> Tensor:
+        """The chunk with its x, y, z replaced, in physical interaction, by the intent-driven set-points.
+
+        Set-point k = predicted hand position at k / control_rate_hz + lookahead, minus the hand's offset
+        from the EE now (the hand holds the EE handle), in normalized action units.
+        """
+        cfg = self.config
+        future = self.intent_frame.decode_future(out.intent.future, out.intent_anchor)  # (B, T_fut, 6) metres
+        times = torch.arange(cfg.chunk_size, device=future.device) / cfg.control_rate_hz + cfg.intent_setpoint_lookahead_s
+        steps = (times * cfg.intent_rate_hz).round().long().sub(1).clamp(0, future.shape[1] - 1)
+        offset = out.intent_anchor[:, :3] - self.action_anchor.pose(state)[:, :3]
+        targets = self.action_anchor.normalize(future[:, steps, :3] - offset.unsqueeze(1))
+        physical = (out.gating_mode == MODE_PHYSICAL).view(-1, 1, 1)
+        return torch.cat([torch.where(physical, targets, out.actions[..., :3]), out.actions[..., 3:]], dim=-1)

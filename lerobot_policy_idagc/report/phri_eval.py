@@ -159,6 +159,21 @@ def _check_inputs(seeds, profiles) -> tuple[list[int], list[str]]:
     return seeds, profiles
 
 
+INTENT_SETPOINT_LOOKAHEAD_S = 0.15  # the experts' lookahead on the human's latent path
+
+
+def _intent_setpoint_variant(runner, checkpoint, device: str, env_options: dict) -> dict:
+    """The same IDAGC checkpoint acting with its intent-driven set-point (an inference-only switch), when
+    it has an HIE and the switch is off: how much the HIE's predicted trajectory helps, side by side."""
+    from .policy_runner import PolicyRunner
+
+    config = runner.config
+    if config.type != "idagc" or not config.use_intent or config.intent_setpoint_lookahead_s is not None:
+        return {}
+    variant = PolicyRunner(checkpoint, device, {"intent_setpoint_lookahead_s": INTENT_SETPOINT_LOOKAHEAD_S})
+    return {f"IDAGC + intent set-point ({INTENT_SETPOINT_LOOKAHEAD_S} s)": (PolicyController(variant), env_options)}
+
+
 def run_phri_comparison(checkpoint, seeds, profiles, device: str = "cpu", progress: bool = True,
                         max_steps: int | None = None, with_expert: bool = False) -> dict:
     """Roll out IDAGC (the checkpoint), full-time admittance and role switching on the same episodes.
@@ -175,6 +190,7 @@ def run_phri_comparison(checkpoint, seeds, profiles, device: str = "cpu", progre
     policy_env = {"render_cameras": runner.needs_cameras, "image_size": runner.image_size or 128}
     methods = {  # name -> (controller, env options); the baselines need no cameras
         "IDAGC": (PolicyController(runner), policy_env),
+        **_intent_setpoint_variant(runner, checkpoint, device, policy_env),
         "full-time admittance": (baselines.AdmittanceController(), {"render_cameras": False}),
         "role switching": (baselines.RoleSwitchingController(), {"render_cameras": False}),
     }

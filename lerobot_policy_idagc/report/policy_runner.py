@@ -24,7 +24,8 @@ from lerobot_env_ur5hrc.lerobot_config import UR5HRCEnvConfig
 
 
 class PolicyRunner:
-    def __init__(self, checkpoint: str | Path, device: str = "cpu"):
+    def __init__(self, checkpoint: str | Path, device: str = "cpu", config_overrides: dict | None = None):
+        """`config_overrides`: policy config fields to change for acting (e.g. an inference-only switch)."""
         checkpoint = Path(checkpoint)
         if not (checkpoint / "config.json").is_file():
             raise FileNotFoundError(f"{checkpoint} is not a saved policy (no config.json): pass a "
@@ -32,6 +33,10 @@ class PolicyRunner:
         register_third_party_plugins()  # saved configs and processor steps of plugin policies resolve by name
         self.config = PreTrainedConfig.from_pretrained(checkpoint)
         self.config.device = device
+        for name, value in (config_overrides or {}).items():
+            if not hasattr(self.config, name):
+                raise AttributeError(f"{self.config.type} config has no field {name!r}")
+            setattr(self.config, name, value)
         self.policy = get_policy_class(self.config.type).from_pretrained(checkpoint, config=self.config)
         self.policy.to(device).eval()
         self.preprocessor, self.postprocessor = make_pre_post_processors(

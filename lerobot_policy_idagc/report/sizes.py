@@ -37,6 +37,8 @@ class RunSize:
     phri_seeds_per_profile: int = 10  # closed-loop PHRIObstacle episodes per human profile and method
     phri_profiles: tuple[str, ...] = ("nominal", "hesitant", "aggressive", "oscillatory", "conflicting")
     record_seed: int = 0
+    # m: DART noise on the recording expert's executed set-points, so the data shows recoveries (ur5hrc-record)
+    action_noise: float = 0.01
     eval_seed: int = 100_000  # evaluation seeds never overlap the recorded ones
     # Human profile whose episodes no policy or baseline trains on: Table II's generalisation slice.
     held_out_profile: str | None = "hesitant"
@@ -68,6 +70,7 @@ QUICK = RunSize(
     },
     intent_epochs=15,
     phri_seeds_per_profile=2,
+    held_out_profile="nominal",  # its 18 episodes hold no hesitant one
 )
 
 # The largest run that fits a 2-core CPU in about an hour (IDAGC and ACT only).

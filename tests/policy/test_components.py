@@ -217,19 +217,29 @@ def test_action_anchor_zero_offsets_hold_the_current_pose():
     stats = {"observation.state": {"mean": torch.linspace(-1, 1, 13), "std": torch.linspace(0.1, 2, 13)},
              "action": {"mean": torch.tensor([0.4, 0.0, 0.3, 0.0, 0.0, 0.1, 0.5]),
                         "std": torch.tensor([0.1, 0.2, 0.05, 0.1, 0.1, 0.3, 0.5])}}
-    anchor = ActionAnchor(stats, "observation.state", "action", [7, 8, 9, 10, 11, 12])
+    units = [0.03, 0.03, 0.03, 0.1, 0.1, 0.1]
+    anchor = ActionAnchor(stats, "observation.state", "action", [7, 8, 9, 10, 11, 12], units)
     state = torch.randn(4, 13)
-    actions = anchor(torch.zeros(4, 10, 7), state)
-    # Back in dataset units the anchored set-point of every chunk step is the state's pose.
+
+    def dataset_units(actions):
+        return actions[..., :6] * stats["action"]["std"][:6] + stats["action"]["mean"][:6]
+
     pose = state[:, 7:13] * stats["observation.state"]["std"][7:13] + stats["observation.state"]["mean"][7:13]
-    set_points = actions[..., :6] * stats["action"]["std"][:6] + stats["action"]["mean"][:6]
-    torch.testing.assert_close(set_points, pose.unsqueeze(1).expand(4, 10, 6))
+    actions = anchor(torch.zeros(4, 10, 7), state)
+    torch.testing.assert_close(dataset_units(actions), pose.unsqueeze(1).expand(4, 10, 6))  # every step holds
     assert not actions[..., 6].any(), "the gripper command stays absolute"
-    stats["action"]["std"][4] = 0.0  # a dimension the data never varies stays absolute too
-    constant = ActionAnchor(stats, "observation.state", "action", [7, 8, 9, 10, 11, 12])(torch.zeros(4, 10, 7), state)
-    assert not constant[..., 4].any() and torch.isfinite(constant).all()
-    offsets = torch.randn(4, 10, 7)
-    torch.testing.assert_close(anchor(offsets, state) - actions, offsets)  # offsets add in normalized units
+    # One head unit at chunk step k moves the set-point by (k + 1) * unit, in metres / radians.
+    ones = anchor(torch.ones(4, 10, 7), state)
+    steps = torch.arange(1, 11).view(1, 10, 1)
+    torch.testing.assert_close(dataset_units(ones) - dataset_units(actions), steps * torch.tensor(units).expand(4, 10, 6))
+    head = torch.randn(4, 10, 7)
+    torch.testing.assert_close(anchor.head_units(anchor(head, state), state), head)  # the BC target's inverse
+    stats["action"]["std"][4] = 0.0  # a dimension the data never varies stays absolute
+    constant = ActionAnchor(stats, "observation.state", "action", [7, 8, 9, 10, 11, 12], units)
+    assert not constant(torch.zeros(4, 10, 7), state)[..., 4].any()
+    torch.testing.assert_close(constant.head_units(constant(head, state), state), head)
+    with pytest.raises(ValueError, match="action_offset_scales"):
+        ActionAnchor(stats, "observation.state", "action", [7, 8, 9], [0.03])
 
 
 def test_vision_encoder_loads_a_local_torchvision_weights_file(tmp_path):

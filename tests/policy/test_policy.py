@@ -4,9 +4,11 @@ import logging
 
 import pytest
 import torch
+
 from lerobot.policies.factory import make_pre_post_processors
 
 from lerobot_policy_idagc import IDAGCPolicy
+from lerobot_policy_idagc.baselines.constant_velocity import ConstantVelocityBaseline
 
 
 def _observation(batch: dict, n: int = 2) -> dict:
@@ -34,7 +36,8 @@ def test_tiny_idagc_overfits_a_tiny_recording(recorded_dataset, build_tiny_polic
     first, last = history[0], history[-1]
     assert {"bc", "kl", "recon", "mode_ce", "mode_acc", "loss"} <= set(last)
     assert last["loss"] < first["loss"] / 10, (first, last)
-    assert last["bc"] < first["bc"] / 10 and last["recon"] < first["recon"] / 10
+    # The HIE starts at the constant-velocity extrapolation (zero residual), already a fair guess.
+    assert last["bc"] < first["bc"] / 10 and last["recon"] < first["recon"] / 5
     assert last["mode_acc"] == 1.0
 
 
@@ -85,15 +88,17 @@ def test_plain_chunk_execution_queues_n_action_steps(synthetic_dataset_root, bui
 def test_predict_intent_samples_futures_in_dataset_units(synthetic_dataset_root, build_tiny_policy,
                                                          load_training_batch):
     torch.manual_seed(0)
-    policy, pre, _, meta = build_tiny_policy(synthetic_dataset_root)
+    policy, pre, _, _ = build_tiny_policy(synthetic_dataset_root)
     raw, _ = load_training_batch(synthetic_dataset_root, policy.config)
     futures = policy.predict_intent(pre(_observation(raw, 3)), n_samples=5)
     assert futures.shape == (3, 5, 100, 6)
+    # Untrained, the HIE's residual is zero: every sample is the hand's constant-velocity extrapolation, in metres.
+    expected = ConstantVelocityBaseline().predict(raw["observation.human"][:3].numpy())
+    torch.testing.assert_close(futures, torch.from_numpy(expected).unsqueeze(1).expand_as(futures),
+                               atol=1e-4, rtol=0)
+    torch.nn.init.normal_(policy.network.intent.future_out.weight, std=0.1)  # as if trained: a residual appears
+    futures = policy.predict_intent(pre(_observation(raw, 3)), n_samples=5)
     assert (futures[:, 0] - futures[:, 1]).abs().max() > 0, "samples from the prior must differ"
-    # untrained, the decoder outputs O(1) normalized values: in metres they sit near the label's mean
-    mean = torch.as_tensor(meta.stats["intent.future"]["mean"]).float()
-    std = torch.as_tensor(meta.stats["intent.future"]["std"]).float()
-    assert ((futures.mean(dim=(0, 1, 2)) - mean).abs() < 5 * std).all()
     with pytest.raises(ValueError, match="n_samples"):
         policy.predict_intent(pre(_observation(raw)), n_samples=0)
     # a given mode replaces the mode head's: physical and remote read different windows
@@ -148,8 +153,33 @@ def test_action_anchor_outside_the_state_is_an_error_naming_the_fix(synthetic_da
         build_tiny_policy(synthetic_dataset_root, action_anchor_state_indices=[7, 8, 13])
     with pytest.raises(ValueError, match="use_state"):
         build_tiny_policy(synthetic_dataset_root, use_state=False)
+    with pytest.raises(ValueError, match="intent_setpoint_lookahead_s=null"):
+        build_tiny_policy(synthetic_dataset_root, use_state=False, action_anchor_state_indices=[],
+                          intent_setpoint_lookahead_s=0.15)
     policy, *_ = build_tiny_policy(synthetic_dataset_root, use_state=False, action_anchor_state_indices=[])
     assert policy.network.action_anchor is None
+
+
+def test_physical_interaction_set_points_follow_the_predicted_hand(synthetic_dataset_root, build_tiny_policy,
+                                                                   load_training_batch):
+    policy, pre, post, _ = build_tiny_policy(synthetic_dataset_root, intent_setpoint_lookahead_s=0.15)
+    raw, _ = load_training_batch(synthetic_dataset_root, policy.config)
+    obs = _observation(raw, 3)
+    with torch.no_grad():
+        policy.network.mode_head.mlp[-1].bias.copy_(torch.tensor([0.0, 0.0, 1e3]))  # the head says physical
+        head = policy.network(pre(dict(obs)), sample_z=False).actions  # the action head's own chunk
+    chunk = post(policy.predict_action_chunk(pre(dict(obs))))  # (3, 10, 7) in dataset units
+    # Untrained, the HIE predicts constant velocity: set-point k = EE now + hand velocity * (k / 10 s + 0.15 s),
+    # the last one held at the HIE's 1 s horizon.
+    hand, ee = obs["observation.human"][:, -1], obs["observation.state"][:, 7:10]
+    times = (torch.arange(10) / 10.0 + 0.15).clamp(max=1.0)
+    expected = ee[:, None] + hand[:, None, 3:6] * times[None, :, None]
+    torch.testing.assert_close(chunk[..., :3], expected, atol=1e-4, rtol=0)
+    with torch.no_grad():
+        policy.network.mode_head.mlp[-1].bias.copy_(torch.tensor([0.0, 1e3, 0.0]))  # remote: the head's own
+    remote = post(policy.predict_action_chunk(pre(dict(obs))))
+    assert (remote[..., :3] - expected).abs().max() > 1e-3
+    torch.testing.assert_close(chunk[..., 3:], post(head)[..., 3:])  # orientation and gripper: the head's
 
 
 @pytest.mark.parametrize("switches", [

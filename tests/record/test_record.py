@@ -205,3 +205,26 @@ def test_lerobot_trains_its_own_act_policy_on_a_recording(recorded_dataset, tmp_
         capture_output=True,
     )
     assert (output_dir / "checkpoints" / "last" / "pretrained_model" / "model.safetensors").is_file()
+
+
+def test_action_noise_is_executed_but_the_expert_action_is_recorded():
+    simulators = SimulatorPool(image_size=32)
+    env, expert = simulators.get("PHRIObstacle-v0", "nominal")
+    executed = []
+    step = env.step
+    env.step = lambda action: executed.append(np.array(action)) or step(action)  # spy on what the env got
+    noisy = run_episode(env, expert, seed=3, action_noise=0.01)
+    recorded = np.stack([frame["action"] for frame in noisy.frames])
+    physical = np.array([frame["intent.mode"][0] == 2 for frame in noisy.frames])
+    difference = np.stack(executed) - recorded
+    assert physical.sum() > 20 and (~physical).sum() > 5
+    assert 0.007 < difference[physical, :3].std() < 0.013, "positions get the noise in physical interaction"
+    assert not difference[~physical].any(), "and nowhere else"
+    assert not difference[:, 3:].any(), "orientation and gripper are executed as recorded"
+    clean = run_episode(env, expert, seed=3)
+    assert not np.allclose(np.stack([f["observation.state"] for f in noisy.frames[5:10]]),
+                           np.stack([f["observation.state"] for f in clean.frames[5:10]])), "the noise moved the arm"
+    simulators.close()
+    with pytest.raises(ValueError, match="action-noise"):
+        record_module.check_config(record_module.RecordConfig(tasks=["PHRIObstacle-v0"], episodes=1, root=Path("x"),
+                                                              repo_id="a/b", action_noise=-0.1))

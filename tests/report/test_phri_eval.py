@@ -136,7 +136,8 @@ def test_closed_loop_comparison_of_all_three_methods_gives_finite_metrics(compar
     json.dumps(comparison, allow_nan=False)  # standard JSON, no NaN
     assert comparison["seeds"] == [100_001] and "--max-steps 25" in comparison["command"]
     rows = {(r["method"], r["profile"]): r for r in comparison["rows"]}
-    methods = ["IDAGC", "full-time admittance", "role switching", "expert (privileged)"]
+    methods = ["IDAGC", "IDAGC + intent set-point (0.15 s)", "full-time admittance", "role switching",
+               "expert (privileged)"]
     assert set(rows) == {(m, p) for m in methods for p in ("hesitant", "all")}
     for method in methods:
         row = rows[(method, "hesitant")]
@@ -175,3 +176,12 @@ def test_plot_phri_writes_a_png(comparison, tmp_path):
     path = plot_phri(comparison["traces"], tmp_path / "fig" / "phri.png")
     data = path.read_bytes()
     assert path == tmp_path / "fig" / "phri.png" and data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000
+
+
+def test_policy_runner_config_overrides_switch_inference_only_fields(tiny_checkpoint):
+    from lerobot_policy_idagc.report.policy_runner import PolicyRunner
+
+    runner = PolicyRunner(tiny_checkpoint, config_overrides={"intent_setpoint_lookahead_s": 0.15})
+    assert runner.policy.config.intent_setpoint_lookahead_s == 0.15 and runner.policy.config.follows_intent
+    with pytest.raises(AttributeError, match="no field 'not_a_field'"):
+        PolicyRunner(tiny_checkpoint, config_overrides={"not_a_field": 1})

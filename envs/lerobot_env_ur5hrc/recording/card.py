@@ -44,6 +44,9 @@ def card_description(manifest: RecordingManifest, features: dict) -> str:
         "",
         f"- **Episodes:** {len(episodes)}; unsuccessful expert episodes dropped while recording: {manifest.dropped_episodes}",
         f"- **Seeds:** {manifest.seed} + attempt index; human profile option `{manifest.human_profile}`",
+        f"- **Action noise (DART):** {manifest.action_noise} m std on the executed position set-point "
+        "in physical interaction; "
+        "`action` is always the expert's own",
         "",
         "### Tasks",
         "",

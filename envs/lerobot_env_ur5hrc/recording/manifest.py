@@ -44,6 +44,7 @@ class RecordingManifest:
     tasks: list[str]
     human_profile: str
     seed: int
+    action_noise: float = 0.0  # m, std of the DART noise on the executed position set-point
     t_fut: int = FUTURE_LENGTH
     fps: int = DATASET_FPS
     sensor_rate_hz: int = SENSOR_RATE_HZ

@@ -52,6 +52,7 @@ class RecordConfig:
     keep_failed: bool = False
     max_attempts: int | None = None  # default: 3 attempts per wanted episode
     push_to_hub: bool = False
+    action_noise: float = 0.0  # m, std of the noise on the executed position set-point (recorded: the expert's)
 
 
 @dataclass
@@ -92,6 +93,8 @@ def check_config(config: RecordConfig) -> None:
     """Refuse a bad configuration before anything is created."""
     if config.episodes <= 0:
         raise ValueError(f"--episodes must be positive, got {config.episodes}")
+    if not 0 <= config.action_noise <= 0.05:
+        raise ValueError(f"--action-noise is a std in metres within [0, 0.05], got {config.action_noise}")
     if not config.tasks:
         raise ValueError("give at least one --task")
     for task in config.tasks:
@@ -131,11 +134,14 @@ def _open_dataset(config: RecordConfig, t_obs: int) -> tuple[LeRobotDataset, Rec
             tasks=[task_name(task) for task in config.tasks],
             human_profile=config.human_profile,
             seed=config.seed,
+            action_noise=config.action_noise,
         )
         return dataset, manifest
     manifest = RecordingManifest.read(config.root)
     if t_obs != manifest.t_obs:
         raise ValueError(f"--resume: {config.root} has T_obs {manifest.t_obs}, the simulator now gives {t_obs}")
+    if config.action_noise != manifest.action_noise:
+        raise ValueError(f"--resume: {config.root} was recorded with --action-noise {manifest.action_noise}")
     dataset = LeRobotDataset.resume(config.repo_id, root=config.root)
     manifest.tasks += [task for task in (task_name(t) for t in config.tasks) if task not in manifest.tasks]
     return dataset, manifest
@@ -178,7 +184,7 @@ def _record_episodes(config, dataset, manifest: RecordingManifest, simulators, s
             task = config.tasks[attempt % len(config.tasks)]
             seed = config.seed + attempt
             profile = profile_for_episode(config.human_profile, seed)
-            episode = run_episode(*simulators.get(task, profile), seed=seed)
+            episode = run_episode(*simulators.get(task, profile), seed=seed, action_noise=config.action_noise)
             keep = episode.success or config.keep_failed
             if keep:
                 _keep_episode(dataset, manifest, episode, task, profile, seed)
@@ -246,6 +252,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--keep-failed", action="store_true", help="keep unsuccessful expert episodes too")
     parser.add_argument("--max-attempts", type=int, default=None, help="stop after this many episodes were run")
     parser.add_argument("--push-to-hub", action="store_true", help="upload the dataset and its card when done")
+    parser.add_argument("--action-noise", type=float, default=0.0,
+                        help="m: in physical interaction, execute the expert's position set-point plus Gaussian noise "
+                             "of this std and record the expert's action (DART: shows recoveries); default 0")
     return parser
 
 
@@ -264,6 +273,7 @@ def main(argv: list[str] | None = None) -> int:
         keep_failed=args.keep_failed,
         max_attempts=args.max_attempts,
         push_to_hub=args.push_to_hub,
+        action_noise=args.action_noise,
     )
     try:
         check_config(config)

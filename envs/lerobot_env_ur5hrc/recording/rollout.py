@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 import gymnasium as gym
 import numpy as np
 
+from ..tasks.base import MODE_PHYSICAL
 from .features import CAMERA_KEYS, MODE_KEY, MODE_NAMES
 
 
@@ -54,16 +55,27 @@ def dataset_frame(observation: dict, info: dict, action: np.ndarray) -> dict:
     return frame
 
 
-def run_episode(env: gym.Env, expert, seed: int) -> Episode:
-    """Roll the expert out from `env.reset(seed=seed)` until the episode terminates or is truncated."""
+def run_episode(env: gym.Env, expert, seed: int, action_noise: float = 0.0) -> Episode:
+    """Roll the expert out from `env.reset(seed=seed)` until the episode terminates or is truncated.
+
+    `action_noise` > 0 (metres) executes the expert's position set-point plus seeded Gaussian noise of that
+    std during physical interaction, while the frame keeps the expert's own action (DART, Laskey et al.
+    2017): the dataset then shows how the expert answers a human pulling on a robot that lags or leads
+    their intent, the states a policy's own errors lead to. Grasping and placing stay noise-free: at 1 cm
+    the noise makes most grasps miss.
+    """
     observation, info = env.reset(seed=seed)
     expert.reset()
+    rng = np.random.default_rng([seed, 1])  # its own stream: the noise never shifts the env's randomness
     episode = Episode(instruction=task_instruction(env))
     done = False
     while not done:
         action = np.asarray(expert(observation), dtype=np.float32)
         episode.frames.append(dataset_frame(observation, info, action))
-        observation, _, terminated, truncated, info = env.step(action)
+        executed = action.copy()
+        if action_noise > 0 and collaboration_mode(info) == MODE_PHYSICAL:
+            executed[:3] += rng.normal(0.0, action_noise, 3).astype(np.float32)
+        observation, _, terminated, truncated, info = env.step(executed)
         if info.get("intent_changed"):
             episode.intent_change_frames.append(len(episode.frames))
         done = terminated or truncated
