@@ -65,6 +65,11 @@ class ActionAnchor(nn.Module):
         k = values.shape[-1]
         return (values - self.action_mean[:k]) / self.action_std[:k]
 
+    def denormalize(self, values: Tensor) -> Tensor:
+        """The inverse of `normalize`."""
+        k = values.shape[-1]
+        return values * self.action_std[:k] + self.action_mean[:k]
+
     def _frame(self, state: Tensor, chunk: int) -> tuple[Tensor, Tensor, Tensor]:
         """(anchored mask (n,), current pose (B, 1, n) and head unit per step (chunk, n), normalized units)."""
         anchored = self.action_std > MIN_STD

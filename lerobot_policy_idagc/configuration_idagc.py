@@ -125,10 +125,13 @@ class IDAGCConfig(PreTrainedConfig):
     # HIE predicts the human's hand k / control_rate_hz + this many seconds ahead, less the hand-to-EE offset
     # (the experts' rule, with the predicted intent instead of the privileged one). None: the action head's.
     # Acting only, and only with the HIE (use_intent=false switches it off).
-    # Off by default: an HIE no better than constant velocity turns it into positive velocity feedback
-    # (a set-point 0.15 s ahead of the measured motion gives K * 0.15 = 225 > D = 120 N s/m).
+    # Off by default: with an HIE no better than constant velocity it is positive velocity feedback
+    # (a set-point 0.15 s ahead of the measured motion, against the impedance controller's damping).
     intent_setpoint_lookahead_s: float | None = None
     control_rate_hz: float = 10.0  # policy steps per second (dataset fps): the spacing of chunk steps
+    # Compliance in physical interaction (acting only): the x, y, z set-points move by the human's push
+    # (F/T, base frame) over this stiffness in N/m, so the human can always override the policy. None: off.
+    physical_compliance_stiffness: float | None = None
 
     # Loss: alpha * KL + beta * recon + gamma * BC + mode_weight * CE.
     alpha: float = 1.0
@@ -189,6 +192,7 @@ class IDAGCConfig(PreTrainedConfig):
             self._require(self.state_key, "use_state")
         self._validate_action_anchor()
         self._validate_intent_setpoint()
+        self._validate_compliance()
         if self.use_force:
             self._require(self.force_key, "use_force")
         if self.use_intent:
@@ -231,6 +235,24 @@ class IDAGCConfig(PreTrainedConfig):
         if not 0 <= lookahead < horizon:
             raise ValueError(f"intent_setpoint_lookahead_s must lie in [0, {horizon}) s (the HIE's horizon), "
                              f"got {lookahead}, {fix}.")
+
+    def _validate_compliance(self) -> None:
+        stiffness = self.physical_compliance_stiffness
+        if stiffness is None:
+            return
+        fix = "or pass --policy.physical_compliance_stiffness=null"
+        if stiffness <= 0:
+            raise ValueError(f"physical_compliance_stiffness must be positive (N/m), got {stiffness}, {fix}.")
+        if not self.use_force:
+            raise ValueError(f"Compliance reads the F/T window (use_force=true), {fix}.")
+        if len(self.action_anchor_state_indices) < 6:
+            raise ValueError("Compliance needs the EE position and orientation in the state (the F/T sensor frame): "
+                             f"action_anchor_state_indices must anchor x, y, z, rx, ry, rz, {fix}.")
+
+    @property
+    def shapes_physical_setpoints(self) -> bool:
+        """Whether acting in physical interaction changes the action head's x, y, z set-points."""
+        return self.follows_intent or self.physical_compliance_stiffness is not None
 
     @property
     def follows_intent(self) -> bool:

@@ -126,13 +126,12 @@ class IDAGCPolicy(PreTrainedPolicy):
     def predict_action_chunk(self, batch: dict[str, Tensor], **kwargs) -> Tensor:
         """(B, chunk, A), normalized; Z is the prior's mean and the mode head gates the HIE.
 
-        In physical interaction the x, y, z set-points follow the HIE's predicted hand trajectory
-        (config.intent_setpoint_lookahead_s; None leaves every set-point to the action head).
+        In physical interaction the acting switches may shape the x, y, z set-points: the HIE's predicted
+        hand trajectory (intent_setpoint_lookahead_s) and compliance (physical_compliance_stiffness).
         """
         self.eval()
-        follow = self.config.follows_intent
-        out = self.network(batch, sample_z=False, decode_intent=follow)
-        return self.network.intent_setpoints(out, batch[self.config.state_key]) if follow else out.actions
+        out = self.network(batch, sample_z=False, decode_intent=self.config.follows_intent)
+        return self.network.physical_setpoints(out, batch) if self.config.shapes_physical_setpoints else out.actions
 
     @torch.inference_mode()
     def select_action(self, batch: dict[str, Tensor], **kwargs) -> Tensor:

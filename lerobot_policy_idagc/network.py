@@ -7,10 +7,11 @@ One forward pass, as in the paper's Fig. 2:
     state          -> MLP ------------------------------------> state token
     force window   -> causal conv (+ spectrogram ResNet) -----> force token
     [task, views, state, force] -> mode head -> mode logits
-    mode selects X (physical: EE motion + force, else: hand track) -> HIE -> Z -> Z token
+    mode selects X (hand track, + force in physical interaction) -> HIE -> Z -> Z token
     [task, views, state, force, Z, action] -> causal Transformer -> action token -> MLP -> chunk
     chunk + current pose from the state -> set-points (state-anchored actions)
-    acting in physical interaction: x, y, z set-points from the HIE's predicted hand trajectory
+    acting in physical interaction (switches): x, y, z set-points from the HIE's predicted hand
+    trajectory, and moved by the human's push (compliance)
 """
 
 from dataclasses import dataclass
@@ -18,12 +19,13 @@ from dataclasses import dataclass
 import torch
 from torch import Tensor, nn
 
+from .action_anchor import ActionAnchor
+from .compliance import Compliance
 from .configuration_idagc import MODE_PHYSICAL, NUM_MODES, IDAGCConfig
 from .encoders.force import ForceEncoder
 from .encoders.language import TextEncoder
 from .encoders.state import StateEncoder
 from .encoders.vision import FiLMResNetEncoder
-from .action_anchor import ActionAnchor
 from .heads import ActionHead, ModeHead
 from .intent import HumanIntentEncoder, IntentOutput
 from .intent_frame import IntentFrame
@@ -83,6 +85,8 @@ class IDAGCNetwork(nn.Module):
         self.action_anchor = (ActionAnchor(dataset_stats, config.state_key, "action", config.action_anchor_state_indices,
                                            config.action_offset_scales)
                               if config.action_anchor_state_indices else None)
+        self.compliance = (Compliance(dataset_stats, config.force_key, config.physical_compliance_stiffness)
+                           if config.physical_compliance_stiffness is not None else None)
 
     def encode_observation(self, batch: dict[str, Tensor]) -> Tensor:
         """[task, views..., state, force] tokens: (B, N_obs, D)."""
@@ -151,17 +155,25 @@ class IDAGCNetwork(nn.Module):
             return actions
         return self.action_anchor.head_units(actions, batch[self.config.state_key])
 
-    def intent_setpoints(self, out: NetworkOutput, state: Tensor) -> Tensor:
-        """The chunk with its x, y, z replaced, in physical interaction, by the intent-driven set-points.
+    def physical_setpoints(self, out: NetworkOutput, batch: dict[str, Tensor]) -> Tensor:
+        """The chunk with its x, y, z set-points shaped, in physical interaction, by the acting switches.
 
-        Set-point k = predicted hand position at k / control_rate_hz + lookahead, minus the hand's offset
-        from the EE now (the hand holds the EE handle), in normalized action units.
+        Intent (follows_intent): set-point k = predicted hand position at k / control_rate_hz + lookahead,
+        minus the hand's offset from the EE now (the hand holds the EE handle). Compliance: every set-point
+        moves by the human's push over the stiffness. Normalized action units in and out.
         """
-        cfg = self.config
-        future = self.intent_frame.decode_future(out.intent.future, out.intent_anchor)  # (B, T_fut, 6) metres
-        times = torch.arange(cfg.chunk_size, device=future.device) / cfg.control_rate_hz + cfg.intent_setpoint_lookahead_s
-        steps = (times * cfg.intent_rate_hz).round().long().sub(1).clamp(0, future.shape[1] - 1)
-        offset = out.intent_anchor[:, :3] - self.action_anchor.pose(state)[:, :3]
-        targets = self.action_anchor.normalize(future[:, steps, :3] - offset.unsqueeze(1))
-        physical = (out.gating_mode == MODE_PHYSICAL).view(-1, 1, 1)
-        return torch.cat([torch.where(physical, targets, out.actions[..., :3]), out.actions[..., 3:]], dim=-1)
+        cfg, state = self.config, batch[self.config.state_key]
+        anchor = self.action_anchor
+        positions = anchor.denormalize(out.actions[..., :3])  # (B, chunk, 3) metres
+        if cfg.follows_intent:
+            future = self.intent_frame.decode_future(out.intent.future, out.intent_anchor)  # (B, T_fut, 6)
+            times = torch.arange(cfg.chunk_size, device=future.device) / cfg.control_rate_hz
+            steps = ((times + cfg.intent_setpoint_lookahead_s) * cfg.intent_rate_hz).round().long() - 1
+            offset = out.intent_anchor[:, :3] - anchor.pose(state)[:, :3]
+            positions = future[:, steps.clamp(0, future.shape[1] - 1), :3] - offset.unsqueeze(1)
+        if self.compliance is not None:
+            positions = positions + self.compliance(batch[cfg.force_key], anchor.pose(state)[:, 3:6]).unsqueeze(1)
+        mode = self.gating_mode(out.mode_logits, out.gating_mode, positions.shape[0], positions.device)
+        physical = (mode == MODE_PHYSICAL).view(-1, 1, 1)
+        return torch.cat([torch.where(physical, anchor.normalize(positions), out.actions[..., :3]),
+                          out.actions[..., 3:]], dim=-1)

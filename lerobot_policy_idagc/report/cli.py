@@ -317,6 +317,9 @@ Held-out human profile:
 Closed loop on PHRIObstacle-v0, seeds {phri["seeds"][0]}..{phri["seeds"][-1]} per profile (never recorded).
 theta, I_ASST and mu over the physical-interaction phase at 100 Hz, W (signed: negative when the robot drags
 the human) over the whole episode; "expert (privileged)" reads the human's hidden intent and is a reference.
+"IDAGC + ..." rows act with the same checkpoint and one inference-only switch on: x, y, z set-points from the
+HIE's predicted hand trajectory (`--policy.intent_setpoint_lookahead_s`), or moved by the human's push over the
+admittance baseline's stiffness (`--policy.physical_compliance_stiffness`).
 Goals: IDAGC theta < 60 deg, mu > 0.8, W <= 0.5x full-time admittance.
 
 {markdown_table([r for r in phri["rows"] if r["profile"] == "all"])}

@@ -162,16 +162,24 @@ def _check_inputs(seeds, profiles) -> tuple[list[int], list[str]]:
 INTENT_SETPOINT_LOOKAHEAD_S = 0.15  # the experts' lookahead on the human's latent path
 
 
-def _intent_setpoint_variant(runner, checkpoint, device: str, env_options: dict) -> dict:
-    """The same IDAGC checkpoint acting with its intent-driven set-point (an inference-only switch), when
-    it has an HIE and the switch is off: how much the HIE's predicted trajectory helps, side by side."""
+def _acting_variants(runner, checkpoint, device: str, env_options: dict) -> dict:
+    """The same IDAGC checkpoint with each inference-only switch of physical interaction turned on (when
+    the checkpoint has it off): what the HIE's predicted trajectory and compliance add, side by side."""
     from .policy_runner import PolicyRunner
 
     config = runner.config
-    if config.type != "idagc" or not config.use_intent or config.intent_setpoint_lookahead_s is not None:
+    if config.type != "idagc":
         return {}
-    variant = PolicyRunner(checkpoint, device, {"intent_setpoint_lookahead_s": INTENT_SETPOINT_LOOKAHEAD_S})
-    return {f"IDAGC + intent set-point ({INTENT_SETPOINT_LOOKAHEAD_S} s)": (PolicyController(variant), env_options)}
+    variants = {}
+    if config.use_intent and config.intent_setpoint_lookahead_s is None:
+        variants[f"IDAGC + intent set-point ({INTENT_SETPOINT_LOOKAHEAD_S} s)"] = {
+            "intent_setpoint_lookahead_s": INTENT_SETPOINT_LOOKAHEAD_S}
+    if config.use_force and config.physical_compliance_stiffness is None:
+        # The admittance baseline's stiffness, so the two rows differ only by the learned motion.
+        variants[f"IDAGC + compliance ({baselines.ADMITTANCE_STIFFNESS:.0f} N/m)"] = {
+            "physical_compliance_stiffness": baselines.ADMITTANCE_STIFFNESS}
+    return {name: (PolicyController(PolicyRunner(checkpoint, device, overrides)), env_options)
+            for name, overrides in variants.items()}
 
 
 def run_phri_comparison(checkpoint, seeds, profiles, device: str = "cpu", progress: bool = True,
@@ -190,7 +198,7 @@ def run_phri_comparison(checkpoint, seeds, profiles, device: str = "cpu", progre
     policy_env = {"render_cameras": runner.needs_cameras, "image_size": runner.image_size or 128}
     methods = {  # name -> (controller, env options); the baselines need no cameras
         "IDAGC": (PolicyController(runner), policy_env),
-        **_intent_setpoint_variant(runner, checkpoint, device, policy_env),
+        **_acting_variants(runner, checkpoint, device, policy_env),
         "full-time admittance": (baselines.AdmittanceController(), {"render_cameras": False}),
         "role switching": (baselines.RoleSwitchingController(), {"render_cameras": False}),
     }

@@ -217,3 +217,21 @@ def test_per_sample_loss_for_lerobot_sample_weighting(synthetic_dataset_root, bu
     batch["action"][0, 5:] += 100.0
     torch.manual_seed(0)
     torch.testing.assert_close(policy.forward(batch, reduction="none")[0], per_sample)
+
+
+def test_compliance_moves_physical_set_points_by_the_push(synthetic_dataset_root, build_tiny_policy,
+                                                          load_training_batch):
+    policy, pre, post, _ = build_tiny_policy(synthetic_dataset_root, physical_compliance_stiffness=100.0)
+    raw, _ = load_training_batch(synthetic_dataset_root, policy.config)
+    batch = pre(_observation(raw, 3))
+    with torch.no_grad():
+        policy.network.mode_head.mlp[-1].bias.copy_(torch.tensor([0.0, 0.0, 1e3]))  # the head says physical
+        head = post(policy.network(batch, sample_z=False).actions)
+        offset = policy.network.compliance(batch["observation.force"], policy.network.action_anchor.pose(
+            batch["observation.state"])[:, 3:6])
+    assert offset.abs().max() > 1e-3, "the synthetic spring force must push"
+    chunk = post(policy.predict_action_chunk(batch))
+    torch.testing.assert_close(chunk[..., :3], head[..., :3] + offset.unsqueeze(1), atol=1e-5, rtol=0)
+    torch.testing.assert_close(chunk[..., 3:], head[..., 3:])
+    with pytest.raises(ValueError, match="physical_compliance_stiffness=null"):
+        build_tiny_policy(synthetic_dataset_root, physical_compliance_stiffness=100.0, use_force=False)
