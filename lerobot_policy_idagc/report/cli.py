@@ -319,7 +319,8 @@ theta, I_ASST and mu over the physical-interaction phase at 100 Hz, W (signed: n
 the human) over the whole episode; "expert (privileged)" reads the human's hidden intent and is a reference.
 "IDAGC + ..." rows act with the same checkpoint and one inference-only switch on: x, y, z set-points from the
 HIE's predicted hand trajectory (`--policy.intent_setpoint_lookahead_s`), or moved by the human's push over the
-admittance baseline's stiffness (`--policy.physical_compliance_stiffness`).
+admittance baseline's stiffness (`--policy.physical_compliance_stiffness`), and "newest chunk" acts on the
+newest prediction instead of the temporal ensemble (`--policy.temporal_ensemble_coeff=null`).
 Goals: IDAGC theta < 60 deg, mu > 0.8, W <= 0.5x full-time admittance.
 
 {markdown_table([r for r in phri["rows"] if r["profile"] == "all"])}

@@ -163,8 +163,9 @@ INTENT_SETPOINT_LOOKAHEAD_S = 0.15  # the experts' lookahead on the human's late
 
 
 def _acting_variants(runner, checkpoint, device: str, env_options: dict) -> dict:
-    """The same IDAGC checkpoint with each inference-only switch of physical interaction turned on (when
-    the checkpoint has it off): what the HIE's predicted trajectory and compliance add, side by side."""
+    """The same IDAGC checkpoint with inference-only switches of physical interaction turned on (when the
+    checkpoint has them off): what the HIE's predicted trajectory, compliance and acting on the newest chunk
+    instead of the ensemble add, side by side."""
     from .policy_runner import PolicyRunner
 
     config = runner.config
@@ -175,9 +176,13 @@ def _acting_variants(runner, checkpoint, device: str, env_options: dict) -> dict
         variants[f"IDAGC + intent set-point ({INTENT_SETPOINT_LOOKAHEAD_S} s)"] = {
             "intent_setpoint_lookahead_s": INTENT_SETPOINT_LOOKAHEAD_S}
     if config.use_force and config.physical_compliance_stiffness is None:
-        # The admittance baseline's stiffness, so the two rows differ only by the learned motion.
-        variants[f"IDAGC + compliance ({baselines.ADMITTANCE_STIFFNESS:.0f} N/m)"] = {
-            "physical_compliance_stiffness": baselines.ADMITTANCE_STIFFNESS}
+        # The admittance baseline's stiffness, so the rows differ from it only by the learned motion.
+        compliance = {"physical_compliance_stiffness": baselines.ADMITTANCE_STIFFNESS}
+        variants[f"IDAGC + compliance ({baselines.ADMITTANCE_STIFFNESS:.0f} N/m)"] = compliance
+        if config.temporal_ensemble_coeff is not None:
+            # Ensembling averages set-points predicted up to a chunk ago: smooth, but late to the human's push.
+            variants[f"IDAGC + compliance ({baselines.ADMITTANCE_STIFFNESS:.0f} N/m), newest chunk"] = {
+                **compliance, "temporal_ensemble_coeff": None}
     return {name: (PolicyController(PolicyRunner(checkpoint, device, overrides)), env_options)
             for name, overrides in variants.items()}
 
