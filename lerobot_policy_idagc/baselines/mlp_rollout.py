@@ -15,6 +15,11 @@ from ._torch_base import TorchBaseline
 
 
 class MLPRolloutBaseline(TorchBaseline):
+    def __init__(self, *args, batch_size: int = 80, **kwargs):
+        # 80 windows x 50 pairs: ~4000 one-step pairs an update, as many updates an epoch as the others get
+        # from their windows' full horizons.
+        super().__init__(*args, batch_size=batch_size, **kwargs)
+
     def _build(self, n_channels, t_obs):
         h = self.hidden
         return nn.Sequential(nn.Linear(n_channels - 3, h), nn.ReLU(), nn.Linear(h, h), nn.ReLU(), nn.Linear(h, 6))
