@@ -36,14 +36,17 @@ class Runner:
         start = time.time()
         with open(log, "w") as f:
             rc = subprocess.run(args, stdout=f, stderr=subprocess.STDOUT, env=env).returncode
-        self.commands.append({"stage": name, "command": shlex.join(args), "log": str(log.relative_to(self.out)),
-                              "exit_code": rc, "seconds": round(time.time() - start, 1)})
-        self.ledger.write_text(json.dumps(self.commands, indent=2) + "\n")
+        self._record({"stage": name, "command": shlex.join(args), "log": str(log.relative_to(self.out)),
+                      "exit_code": rc, "seconds": round(time.time() - start, 1)})
         if rc != 0:
             tail = "".join(log.read_text(errors="replace").splitlines(keepends=True)[-25:])
             raise StageFailed(f"stage {name!r} failed (exit {rc}); last lines of {log}:\n{tail}")
 
     def note(self, name: str, what: str, seconds: float) -> None:
         """Record an in-process stage (no command line) in the ledger."""
-        self.commands.append({"stage": name, "command": what, "exit_code": 0, "seconds": round(seconds, 1)})
+        self._record({"stage": name, "command": what, "exit_code": 0, "seconds": round(seconds, 1)})
+
+    def _record(self, entry: dict) -> None:
+        """A stage run again replaces its earlier entry: the ledger lists what made the current outputs."""
+        self.commands = [c for c in self.commands if c["stage"] != entry["stage"]] + [entry]
         self.ledger.write_text(json.dumps(self.commands, indent=2) + "\n")

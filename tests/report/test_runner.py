@@ -1,0 +1,20 @@
+"""The report's command ledger: every output's command, once."""
+
+import json
+
+import pytest
+
+from lerobot_policy_idagc.report.runner import Runner, StageFailed
+
+
+def test_a_stage_run_again_replaces_its_ledger_entry(tmp_path):
+    runner = Runner(tmp_path)
+    runner.run("probe", ["python", "-c", "print('first')"])
+    runner.note("intent", "in-process: first", 1.0)
+    runner.run("probe", ["python", "-c", "print('second')"])
+    ledger = json.loads((tmp_path / "commands.json").read_text())
+    assert [entry["stage"] for entry in ledger] == ["intent", "probe"]
+    assert "second" in ledger[-1]["command"] and (tmp_path / ledger[-1]["log"]).read_text() == "second\n"
+    with pytest.raises(StageFailed, match="exit 3"):
+        runner.run("probe", ["python", "-c", "raise SystemExit(3)"])
+    assert json.loads((tmp_path / "commands.json").read_text())[-1]["exit_code"] == 3
