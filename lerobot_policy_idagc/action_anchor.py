@@ -18,16 +18,9 @@ divided by ~0.
 import torch
 from torch import Tensor, nn
 
+from .dataset_stats import mean_std
+
 MIN_STD = 1e-3  # m or rad: below this an action dimension is constant in the data
-
-
-def _mean_std(dataset_stats: dict | None, key: str, index: list[int]) -> tuple[Tensor, Tensor] | None:
-    stats = (dataset_stats or {}).get(key)
-    if stats is None or "mean" not in stats or "std" not in stats:
-        return None
-    mean = torch.as_tensor(stats["mean"], dtype=torch.float32).reshape(-1)[index]
-    std = torch.as_tensor(stats["std"], dtype=torch.float32).reshape(-1)[index]
-    return mean, std
 
 
 class ActionAnchor(nn.Module):
@@ -48,8 +41,8 @@ class ActionAnchor(nn.Module):
         self.state_indices = list(state_indices)
         n = len(self.state_indices)
         identity = (torch.zeros(n), torch.ones(n))  # replaced by the saved buffers when loading
-        state = _mean_std(dataset_stats, state_key, self.state_indices) or identity
-        action = _mean_std(dataset_stats, action_key, list(range(n))) or identity
+        state = mean_std(dataset_stats, state_key, self.state_indices) or identity
+        action = mean_std(dataset_stats, action_key, list(range(n))) or identity
         self.register_buffer("state_mean", state[0].clone())
         self.register_buffer("state_std", state[1].clone())
         self.register_buffer("action_mean", action[0].clone())

@@ -10,7 +10,7 @@ admittance on top of the learned motion (the imitation's errors are what the hum
 import torch
 from torch import Tensor, nn
 
-from .intent_frame import _stats
+from .dataset_stats import mean_std
 
 FORCE_SAMPLES = 5  # newest 100 Hz samples averaged: 50 ms, the F/T noise down to ~0.05 N
 DEADBAND_N = 0.5  # pushes below this are sensor noise, not intent
@@ -35,7 +35,7 @@ class Compliance(nn.Module):
         super().__init__()
         if stiffness <= 0:
             raise ValueError(f"physical_compliance_stiffness must be positive (N/m), got {stiffness}")
-        mean, std = _stats(dataset_stats, force_key) or (torch.zeros(6), torch.ones(6))
+        mean, std = mean_std(dataset_stats, force_key, slice(-6, None)) or (torch.zeros(6), torch.ones(6))
         self.register_buffer("force_mean", mean.clone())
         self.register_buffer("force_std", std.clone())
         self.stiffness = stiffness

@@ -19,14 +19,12 @@ preprocessor's dataset normalization.
 import torch
 from torch import Tensor, nn
 
+from .dataset_stats import mean_std
 
-def _stats(dataset_stats: dict | None, key: str) -> tuple[Tensor, Tensor] | None:
-    stats = (dataset_stats or {}).get(key)
-    if stats is None or "mean" not in stats or "std" not in stats:
-        return None
-    mean = torch.as_tensor(stats["mean"], dtype=torch.float32).reshape(-1)[-6:]
-    std = torch.as_tensor(stats["std"], dtype=torch.float32).reshape(-1)[-6:]
-    return mean, std.clamp_min(1e-6)
+
+def _window_stats(dataset_stats: dict | None, key: str) -> tuple[Tensor, Tensor] | None:
+    stats = mean_std(dataset_stats, key, slice(-6, None))
+    return None if stats is None else (stats[0], stats[1].clamp_min(1e-6))
 
 
 class IntentFrame(nn.Module):
@@ -40,8 +38,8 @@ class IntentFrame(nn.Module):
         if rate_hz <= 0:
             raise ValueError(f"intent_rate_hz must be positive, got {rate_hz}")
         identity = (torch.zeros(6), torch.ones(6))  # replaced by the saved buffers when loading
-        track = _stats(dataset_stats, track_key) or identity
-        future = _stats(dataset_stats, future_key) or track
+        track = _window_stats(dataset_stats, track_key) or identity
+        future = _window_stats(dataset_stats, future_key) or track
         # Clones: buffers sharing storage would be saved once by safetensors and fail to load.
         self.register_buffer("track_mean", track[0].clone())
         self.register_buffer("track_std", track[1].clone())
