@@ -32,7 +32,6 @@ from .train_log import parse_train_log
 REPO_ID = "local/ur5hrc_report"
 TEST_FRACTION, SPLIT_SEED = 0.2, 0
 INTENT_METHOD = "IDAGC"  # the method whose checkpoint the intent and pHRI stages read
-INTENT_ROW, HIE_ALONE_ROW = "IDAGC (HIE)", "HIE alone (baselines' training)"
 
 
 def stage_record(runner: Runner, size: RunSize, out: Path) -> Path:
@@ -149,7 +148,6 @@ def stage_intent(runner: Runner, size: RunSize, out: Path, root: Path, split: di
         return json.loads(result_path.read_text())
     from ..baselines import ALL_BASELINES
     from .hie import HIEPredictor
-    from .hie_alone import HIEAlone
     from .intent_data import load_intent_set
     from .intent_eval import evaluate, predict
 
@@ -157,8 +155,7 @@ def stage_intent(runner: Runner, size: RunSize, out: Path, root: Path, split: di
     data = load_intent_set(root)
     train, test = data.of_episodes(split["train_episodes"]), data.of_episodes(split["test_episodes"])
     held_out = data.of_episodes(split["held_out_episodes"])
-    predictors = {INTENT_ROW: HIEPredictor(checkpoint, REPO_ID, root, device),
-                  HIE_ALONE_ROW: HIEAlone(epochs=size.intent_epochs)}
+    predictors = {"IDAGC (HIE)": HIEPredictor(checkpoint, REPO_ID, root, device)}
     for name, cls in ALL_BASELINES.items():
         predictors[name] = cls() if name == "constant_velocity" else cls(epochs=size.intent_epochs)
     scored = data.of_episodes(split["test_episodes"] + split["held_out_episodes"])
@@ -255,10 +252,7 @@ def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, success
     profile_rows = [r for r in intent["rows"] if r["slice"].startswith("profile")]
     split = intent["split"]
     held_out = held_out_slice(split["held_out_profile"]) if split["held_out_profile"] else None
-    in_distribution = [r for r in intent["rows"] if r["slice"] != held_out]
-    baselines = sorted({r["method"] for r in intent["rows"]} - {INTENT_ROW, HIE_ALONE_ROW})
-    ratios = {name: ratio_to_best_baseline(in_distribution, name, baselines=baselines)
-              for name in (INTENT_ROW, HIE_ALONE_ROW)}
+    ratios = ratio_to_best_baseline([r for r in intent["rows"] if r["slice"] != held_out], "IDAGC (HIE)")
     commands = json.loads((out / "commands.json").read_text()) if (out / "commands.json").is_file() else []
     last_loss = train_rows[-1] if train_rows else {}
 
@@ -305,11 +299,8 @@ human changed intent.
 
 {_table(main_slices, metric_cols)}
 
-e_avg / best baseline e_avg (goals: <= 0.33 overall, <= 0.13 after intent changes):
-{chr(10).join(f"- {name}: " + ", ".join(f"{k} {v:.2f}" for k, v in sorted(r.items())) for name, r in ratios.items() if r)}
-
-"{HIE_ALONE_ROW}" is the policy's HIE architecture trained on its own, with the baselines' inputs, loop
-and {size.intent_epochs} epochs: it separates the architecture from the joint training budget of the policy.
+HIE e_avg / best baseline e_avg: {", ".join(f"{k}: {v:.2f}" for k, v in sorted(ratios.items()))}
+(goals: <= 0.33 overall, <= 0.13 after intent changes).
 
 Per human profile:
 
