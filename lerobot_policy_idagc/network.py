@@ -162,17 +162,17 @@ class IDAGCNetwork(nn.Module):
         minus the hand's offset from the EE now (the hand holds the EE handle). Compliance: every set-point
         moves by the human's push over the stiffness. Normalized action units in and out.
         """
-        cfg, state = self.config, batch[self.config.state_key]
-        anchor = self.action_anchor
+        cfg, anchor = self.config, self.action_anchor
+        pose = anchor.pose(batch[cfg.state_key])  # (B, n) the EE pose now, dataset units
         positions = anchor.denormalize(out.actions[..., :3])  # (B, chunk, 3) metres
         if cfg.follows_intent:
             future = self.intent_frame.decode_future(out.intent.future, out.intent_anchor)  # (B, T_fut, 6)
             times = torch.arange(cfg.chunk_size, device=future.device) / cfg.control_rate_hz
             steps = ((times + cfg.intent_setpoint_lookahead_s) * cfg.intent_rate_hz).round().long() - 1
-            offset = out.intent_anchor[:, :3] - anchor.pose(state)[:, :3]
+            offset = out.intent_anchor[:, :3] - pose[:, :3]
             positions = future[:, steps.clamp(0, future.shape[1] - 1), :3] - offset.unsqueeze(1)
         if self.compliance is not None:
-            positions = positions + self.compliance(batch[cfg.force_key], anchor.pose(state)[:, 3:6]).unsqueeze(1)
+            positions = positions + self.compliance(batch[cfg.force_key], pose[:, 3:6]).unsqueeze(1)
         mode = self.gating_mode(out.mode_logits, out.gating_mode, positions.shape[0], positions.device)
         physical = (mode == MODE_PHYSICAL).view(-1, 1, 1)
         return torch.cat([torch.where(physical, anchor.normalize(positions), out.actions[..., :3]),

@@ -28,11 +28,12 @@ import numpy as np
 from lerobot_env_ur5hrc.controller import ImpedanceGains
 from lerobot_env_ur5hrc.kinematics import tool_matrix
 
+from ..compliance import DEADBAND_N, FORCE_SAMPLES
+
 STEP_DT = 0.1  # s, one policy step (10 Hz)
-# Newest 100 Hz F/T samples averaged per decision: 50 ms, which brings the 0.1 N sensor noise to ~0.05 N.
-FORCE_WINDOW = 5
-# Measured forces below this (N) are treated as zero (soft deadband), so noise at rest does not drift the arm.
-FORCE_DEADBAND = 0.5
+# How the force is read, shared with the policy's compliance switch so the two differ only in the set-point
+# they start from: the newest 5 F/T samples (50 ms, the 0.1 N sensor noise to ~0.05 N), a 0.5 N soft deadband.
+FORCE_WINDOW, FORCE_DEADBAND = FORCE_SAMPLES, DEADBAND_N
 # Admittance stiffness (N/m): 1 cm of set-point offset per 3 N, so the robot adds about K / k_adm = 5x the
 # human's push. Picked on seeds 100000-100003 of every profile (200, 300, 400 N/m gave mean theta 69-90 deg);
 # softer makes the oscillatory human's tremor drag it along (negative W), stiffer makes the arm heavier.
