@@ -111,9 +111,10 @@ class IDAGCConfig(PreTrainedConfig):
     intent_future_layers: int = 2
     intent_decoder_layers: int = 2
     intent_dim_feedforward: int = 512
+    intent_patch_size: int = 10  # samples per HIE token (intent.py): 0.1 s at 100 Hz
     latent_dim: int = 32
     kl_free_bits: float = 2.0  # AgentFormer's min clip on the per-sample KL (nats)
-    # Future positions are predicted as displacements from a reference, in units of this (m).
+    # Future positions are predicted as displacements from a reference, step k of T in units of k / T * this (m).
     intent_position_scale: float = 0.05
     # The reference: constant-velocity extrapolation of the newest tracked sample (false: that position held).
     intent_cv_residual: bool = True
@@ -168,6 +169,13 @@ class IDAGCConfig(PreTrainedConfig):
             )
         if self.dim_model % self.n_heads or self.intent_dim % self.intent_heads:
             raise ValueError("dim_model and intent_dim must be divisible by their number of heads.")
+        if self.intent_patch_size < 1 or self.obs_window % self.intent_patch_size or \
+                self.future_window % self.intent_patch_size:
+            raise ValueError(
+                f"intent_patch_size ({self.intent_patch_size}) must divide obs_window ({self.obs_window}) and "
+                f"future_window ({self.future_window}): pass e.g. --policy.intent_patch_size=10 (or 1, one sample "
+                "per token)."
+            )
 
     def get_optimizer_preset(self) -> AdamWConfig:
         return AdamWConfig(lr=self.optimizer_lr, weight_decay=self.optimizer_weight_decay)

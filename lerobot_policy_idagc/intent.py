@@ -8,6 +8,11 @@ interaction), Y the future (B, T_fut, 6) = [x, xdot]. The past encoder
 future-past cross-attention with Q from the future and K, V from the past) gives
 the posterior q(Z|X,Y); the decoder turns Z and the past features into Y.
 Z comes from the posterior in training and from the prior at inference.
+
+Each token is a patch of `patch` consecutive samples (0.1 s at 100 Hz with the
+default 10): 5 past and 10 future tokens instead of 50 and 100. Attention over
+the 150 single-sample tokens cost about 65 % of a CPU-sized training step, and a
+0.1 s patch carries the velocity and acceleration a single sample does not.
 """
 
 from dataclasses import dataclass
@@ -61,35 +66,42 @@ def _to_gaussian(params: Tensor) -> DiagonalGaussian:
 class HumanIntentEncoder(nn.Module):
     def __init__(self, input_dim: int, output_dim: int, obs_window: int, future_window: int, dim: int, heads: int,
                  dim_feedforward: int, past_layers: int, future_layers: int, decoder_layers: int, latent_dim: int,
-                 dropout: float):
+                 dropout: float, patch: int = 1):
         super().__init__()
-        self.past_in = nn.Linear(input_dim, dim)
-        self.past_pos = nn.Parameter(torch.randn(obs_window, dim) * 0.02)
+        if patch < 1 or obs_window % patch or future_window % patch:
+            raise ValueError(f"the intent patch ({patch} samples) must divide obs_window ({obs_window}) and "
+                             f"future_window ({future_window})")
+        self.patch, self.output_dim = patch, output_dim
+        self.past_in = nn.Linear(input_dim * patch, dim)
+        self.past_pos = nn.Parameter(torch.randn(obs_window // patch, dim) * 0.02)
         self.past_encoder = _encoder_layers(dim, heads, dim_feedforward, dropout, past_layers)
         self.prior_head = _gaussian_head(dim, latent_dim)
 
-        self.future_in = nn.Linear(output_dim, dim)
-        self.future_pos = nn.Parameter(torch.randn(future_window, dim) * 0.02)
+        self.future_in = nn.Linear(output_dim * patch, dim)
+        self.future_pos = nn.Parameter(torch.randn(future_window // patch, dim) * 0.02)
         self.future_encoder = _decoder_layers(dim, heads, dim_feedforward, dropout, future_layers)
         self.posterior_head = _gaussian_head(dim, latent_dim)
 
         self.z_in = nn.Linear(latent_dim, dim)
         self.decoder = _decoder_layers(dim, heads, dim_feedforward, dropout, decoder_layers)
-        self.future_out = nn.Linear(dim, output_dim)
+        self.future_out = nn.Linear(dim, output_dim * patch)
         # Zero residual at the start: the first prediction is the frame's reference (constant velocity).
         nn.init.zeros_(self.future_out.weight)
         nn.init.zeros_(self.future_out.bias)
 
     def encode_past(self, past: Tensor) -> tuple[Tensor, DiagonalGaussian]:
         """(B, T_obs, input_dim) -> past features (B, T_obs, dim), prior p(Z|X)."""
-        features = self.past_encoder(self.past_in(past) + self.past_pos)
+        features = self.past_encoder(self.past_in(self._patches(past)) + self.past_pos)
         return features, _to_gaussian(self.prior_head(features.mean(dim=1)))
 
     def encode_future(self, future: Tensor, future_mask: Tensor, past_features: Tensor) -> DiagonalGaussian:
         """(B, T_fut, output_dim) + past features -> posterior q(Z|X,Y); padded future steps are ignored."""
-        pad = future_mask <= 0
+        # A patch counts only if all its samples lie inside the episode; a future wholly past the end (the
+        # last frame: held last values) keeps its first patch, so attention has a key to attend to.
+        pad = self._patches(future_mask.unsqueeze(-1)).amin(-1) <= 0
+        pad[:, 0] &= ~pad.all(dim=1)
         features = self.future_encoder(
-            self.future_in(future) + self.future_pos, past_features, tgt_key_padding_mask=pad
+            self.future_in(self._patches(future)) + self.future_pos, past_features, tgt_key_padding_mask=pad
         )
         weights = (~pad).float().unsqueeze(-1)
         pooled = (features * weights).sum(1) / weights.sum(1).clamp_min(1.0)
@@ -98,7 +110,12 @@ class HumanIntentEncoder(nn.Module):
     def decode(self, z: Tensor, past_features: Tensor) -> Tensor:
         """Z (B, L) + past features -> future (B, T_fut, output_dim), all steps at once."""
         queries = self.future_pos.unsqueeze(0) + self.z_in(z).unsqueeze(1)
-        return self.future_out(self.decoder(queries, past_features))
+        out = self.future_out(self.decoder(queries, past_features))  # (B, T_fut / patch, patch * output_dim)
+        return out.reshape(out.shape[0], -1, self.output_dim)
+
+    def _patches(self, x: Tensor) -> Tensor:
+        """(B, T, C) -> (B, T / patch, patch * C), samples in time order within a patch."""
+        return x.reshape(x.shape[0], x.shape[1] // self.patch, -1)
 
     def forward(self, past: Tensor, future: Tensor | None = None, future_mask: Tensor | None = None,
                 sample: bool = True, decode: bool = True) -> IntentOutput:

@@ -14,6 +14,12 @@ hard to beat at 0.1 s), and the model's capacity goes to intent changes.
 Without it the reference is the newest position held still. Velocity
 residuals are scaled by the future label's velocity std; the past keeps the
 preprocessor's dataset normalization.
+
+Position residuals are in units that grow linearly with the horizon: step k of
+T is in k / T * `position_scale`, as a departure from the reference grows. With
+one unit for every step, the jointly trained HIE's short-horizon error was 23 mm
+at 0.1 s against 3 mm for the reference alone; in growing units a unit output is
+0.5 mm at 10 ms, so the near term stays close to the reference.
 """
 
 import torch
@@ -66,12 +72,20 @@ class IntentFrame(nn.Module):
         positions = (past[..., :3] - past[:, -1:, :3]) * self.track_std[:3] / self.position_scale
         return torch.cat([positions, past[..., 3:]], dim=-1)
 
+    def position_units(self, steps: int, like: Tensor) -> Tensor:
+        """(steps, 1) metres per model unit of each future step's position residual."""
+        k = torch.arange(1, steps + 1, device=like.device, dtype=like.dtype).unsqueeze(-1)
+        return k / steps * self.position_scale
+
     def encode_future(self, future: Tensor, anchor: Tensor) -> Tensor:
         """(B, T, 6) metres, m/s, with the anchor (B, 6) -> model units."""
-        residual = future - self.reference(anchor, future.shape[-2])
-        return torch.cat([residual[..., :3] / self.position_scale, residual[..., 3:] / self.future_std[3:]], -1)
+        steps = future.shape[-2]
+        residual = future - self.reference(anchor, steps)
+        return torch.cat([residual[..., :3] / self.position_units(steps, future),
+                          residual[..., 3:] / self.future_std[3:]], -1)
 
     def decode_future(self, y: Tensor, anchor: Tensor) -> Tensor:
         """Model units (..., B, T, 6) with the anchor (..., B, 6) -> metres, m/s."""
-        scaled = torch.cat([y[..., :3] * self.position_scale, y[..., 3:] * self.future_std[3:]], -1)
-        return scaled + self.reference(anchor, y.shape[-2])
+        steps = y.shape[-2]
+        scaled = torch.cat([y[..., :3] * self.position_units(steps, y), y[..., 3:] * self.future_std[3:]], -1)
+        return scaled + self.reference(anchor, steps)

@@ -71,6 +71,7 @@ class IDAGCNetwork(nn.Module):
                 dim=config.intent_dim, heads=config.intent_heads, dim_feedforward=config.intent_dim_feedforward,
                 past_layers=config.intent_past_layers, future_layers=config.intent_future_layers,
                 decoder_layers=config.intent_decoder_layers, latent_dim=config.latent_dim, dropout=config.dropout,
+                patch=config.intent_patch_size,
             )
             self.intent_frame = IntentFrame(dataset_stats, config.intent_track_key, config.future_key,
                                             config.intent_position_scale, config.intent_cv_residual,

@@ -28,9 +28,9 @@ def to_relative(X: np.ndarray, Y: np.ndarray | None = None):
 
 
 class Standardizer:
-    def __init__(self, data: np.ndarray):
+    def __init__(self, data: np.ndarray, center: bool = True):
         flat = data.reshape(-1, data.shape[-1])
-        self.mean = flat.mean(0).astype(np.float32)
+        self.mean = (flat.mean(0) if center else np.zeros(flat.shape[-1])).astype(np.float32)
         self.std = np.maximum(flat.std(0), 1e-6).astype(np.float32)
 
     def __call__(self, x):
@@ -42,6 +42,8 @@ class Standardizer:
 
 class TorchBaseline:
     """Subclasses build `self.net` in `_build(n_in_channels)` and map normalised X to normalised relative Y."""
+
+    center_targets = True  # False: targets are only scaled, so a zero output means a zero target
 
     def __init__(self, horizon: int = 100, hidden: int = 128, lr: float = 1e-3, epochs: int = 30,
                  batch_size: int = 256, seed: int = 0):
@@ -68,7 +70,7 @@ class TorchBaseline:
         X, Y = np.asarray(X, np.float32), np.asarray(Y, np.float32)[:, : self.horizon]
         mask = np.ones(Y.shape[:2], np.float32) if mask is None else np.asarray(mask, np.float32)[:, : self.horizon]
         inputs, targets, weights = self._training_data(X, Y, mask)
-        self.x_norm, self.y_norm = Standardizer(inputs), Standardizer(targets)
+        self.x_norm, self.y_norm = Standardizer(inputs), Standardizer(targets, self.center_targets)
         torch.manual_seed(self.seed)
         self.net = self._build(X.shape[-1], X.shape[1])
         opt = torch.optim.Adam(self.net.parameters(), lr=self.lr)

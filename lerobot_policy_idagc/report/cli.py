@@ -32,6 +32,7 @@ from .train_log import parse_train_log
 REPO_ID = "local/ur5hrc_report"
 TEST_FRACTION, SPLIT_SEED = 0.2, 0
 INTENT_METHOD = "IDAGC"  # the method whose checkpoint the intent and pHRI stages read
+INTENT_ROW, HIE_ALONE_ROW = "IDAGC (HIE)", "HIE alone (baselines' training)"
 
 
 def stage_record(runner: Runner, size: RunSize, out: Path) -> Path:
@@ -121,7 +122,7 @@ def stage_eval(runner: Runner, size: RunSize, out: Path, checkpoint: Path, metho
             runner.run(f"eval_{slug(method)}_{task}", [
                 "lerobot-eval", f"--policy.path={checkpoint}", "--env.type=ur5_hrc", f"--env.task={task}",
                 f"--env.image_size={size.image_size}", f"--eval.n_episodes={size.eval_episodes}",
-                "--eval.batch_size=1", "--eval.use_async_envs=false", f"--policy.device={device}",
+                f"--eval.batch_size={size.eval_batch_size}", "--eval.use_async_envs=false", f"--policy.device={device}",
                 f"--seed={size.eval_seed}", f"--output_dir={eval_dir}",
                 *([f"--env.episode_length={size.eval_episode_length}"] if size.eval_episode_length else []),
             ])
@@ -148,6 +149,7 @@ def stage_intent(runner: Runner, size: RunSize, out: Path, root: Path, split: di
         return json.loads(result_path.read_text())
     from ..baselines import ALL_BASELINES
     from .hie import HIEPredictor
+    from .hie_alone import HIEAlone
     from .intent_data import load_intent_set
     from .intent_eval import evaluate, predict
 
@@ -155,7 +157,8 @@ def stage_intent(runner: Runner, size: RunSize, out: Path, root: Path, split: di
     data = load_intent_set(root)
     train, test = data.of_episodes(split["train_episodes"]), data.of_episodes(split["test_episodes"])
     held_out = data.of_episodes(split["held_out_episodes"])
-    predictors = {"IDAGC (HIE)": HIEPredictor(checkpoint, REPO_ID, root, device)}
+    predictors = {INTENT_ROW: HIEPredictor(checkpoint, REPO_ID, root, device),
+                  HIE_ALONE_ROW: HIEAlone(epochs=size.intent_epochs, batch_size=64)}
     for name, cls in ALL_BASELINES.items():
         predictors[name] = cls() if name == "constant_velocity" else cls(epochs=size.intent_epochs)
     scored = data.of_episodes(split["test_episodes"] + split["held_out_episodes"])
@@ -252,7 +255,10 @@ def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, success
     profile_rows = [r for r in intent["rows"] if r["slice"].startswith("profile")]
     split = intent["split"]
     held_out = held_out_slice(split["held_out_profile"]) if split["held_out_profile"] else None
-    ratios = ratio_to_best_baseline([r for r in intent["rows"] if r["slice"] != held_out], "IDAGC (HIE)")
+    in_distribution = [r for r in intent["rows"] if r["slice"] != held_out]
+    baselines = sorted({r["method"] for r in intent["rows"]} - {INTENT_ROW, HIE_ALONE_ROW})
+    ratios = {name: ratio_to_best_baseline(in_distribution, name, baselines=baselines)
+              for name in (INTENT_ROW, HIE_ALONE_ROW)}
     commands = json.loads((out / "commands.json").read_text()) if (out / "commands.json").is_file() else []
     last_loss = train_rows[-1] if train_rows else {}
 
@@ -299,8 +305,11 @@ human changed intent.
 
 {_table(main_slices, metric_cols)}
 
-HIE e_avg / best baseline e_avg: {", ".join(f"{k}: {v:.2f}" for k, v in sorted(ratios.items()))}
-(goals: <= 0.33 overall, <= 0.13 after intent changes).
+e_avg / best baseline e_avg (goals: <= 0.33 overall, <= 0.13 after intent changes):
+{chr(10).join(f"- {name}: " + ", ".join(f"{k} {v:.2f}" for k, v in sorted(r.items())) for name, r in ratios.items() if r)}
+
+"{HIE_ALONE_ROW}" is the policy's HIE architecture trained on its own, with the baselines' inputs, loop
+and {size.intent_epochs} epochs (batch 64): it separates the architecture from the joint training budget of the policy.
 
 Per human profile:
 

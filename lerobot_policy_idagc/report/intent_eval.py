@@ -61,12 +61,15 @@ def predict(predictor, data: IntentSet, n_samples: int = MIN_ADE_SAMPLES):
     return predictor.predict(data.X), samples
 
 
-def ratio_to_best_baseline(rows: list[dict], method: str, metric: str = "e_avg_mm") -> dict[str, float]:
-    """{slice: method's metric / the best other method's} (the paper's 0.26 / 1.94 is 0.13)."""
+def ratio_to_best_baseline(rows: list[dict], method: str, metric: str = "e_avg_mm",
+                           baselines: list[str] | None = None) -> dict[str, float]:
+    """{slice: method's metric / the best baseline's} (the paper's 0.26 / 1.94 is 0.13); the baselines are
+    `baselines`, or every other method."""
     out = {}
     for group in {r["slice"] for r in rows}:
         mine = [r[metric] for r in rows if r["slice"] == group and r["method"] == method]
-        others = [r[metric] for r in rows if r["slice"] == group and r["method"] != method]
+        others = [r[metric] for r in rows if r["slice"] == group and r["method"] != method
+                  and (baselines is None or r["method"] in baselines)]
         if mine and others:
             out[group] = mine[0] / min(others)
     return out

@@ -30,6 +30,9 @@ class RunSize:
     batch_size: int
     eval_episodes: int
     video: bool
+    # Environments stepped side by side per lerobot-eval batch: one policy call serves all of them (ACT's
+    # evaluation ran 3.3x faster at 5 than at 1 on 2 cores); must divide eval_episodes.
+    eval_batch_size: int
     # --policy.* overrides per policy type; empty = the paper-sized defaults.
     overrides: dict = field(default_factory=dict)
     intent_epochs: int = 30
@@ -42,6 +45,11 @@ class RunSize:
     eval_seed: int = 100_000  # evaluation seeds never overlap the recorded ones
     # Human profile whose episodes no policy or baseline trains on: Table II's generalisation slice.
     held_out_profile: str | None = "hesitant"
+
+    def __post_init__(self):
+        if self.eval_episodes % self.eval_batch_size:
+            raise ValueError(f"size {self.name!r}: eval_batch_size {self.eval_batch_size} must divide "
+                             f"eval_episodes {self.eval_episodes} (lerobot-eval drops the remainder)")
 
     def train_flags(self, method: str) -> list[str]:
         flags = METHODS[method]
@@ -60,6 +68,7 @@ QUICK = RunSize(
     batch_size=16,
     eval_episodes=4,
     video=False,
+    eval_batch_size=4,
     overrides={
         "idagc": dict(
             dim_model=64, n_layers=2, n_heads=4, dim_feedforward=128, head_hidden_dim=128,
@@ -73,16 +82,17 @@ QUICK = RunSize(
     held_out_profile="nominal",  # its 18 episodes hold no hesitant one
 )
 
-# The largest run that fits a 2-core CPU in about an hour (IDAGC and ACT only).
+# The largest run that fits a 2-core CPU in about 75 minutes (IDAGC and ACT only).
 CPU = RunSize(
     name="cpu",
     methods=("IDAGC", "ACT"),
     episodes_per_task=20,
     image_size=64,
-    train_steps=800,
+    train_steps=1200,
     batch_size=24,
-    eval_episodes=10,
+    eval_episodes=50,
     video=False,
+    eval_batch_size=10,
     overrides={
         "idagc": dict(dim_model=128, n_layers=4, n_heads=4, dim_feedforward=512, head_hidden_dim=256,
                       intent_dim=128, intent_heads=4, intent_dim_feedforward=256, latent_dim=32,
@@ -103,6 +113,7 @@ FULL = RunSize(
     batch_size=64,
     eval_episodes=50,
     video=True,
+    eval_batch_size=10,
 )
 
 # Seconds-sized, for the report command's own test: proves every stage and file, measures nothing.
@@ -113,8 +124,9 @@ SMOKE = RunSize(
     image_size=32,
     train_steps=4,
     batch_size=4,
-    eval_episodes=1,
+    eval_episodes=2,
     video=False,
+    eval_batch_size=2,
     overrides={
         "idagc": dict(dim_model=32, n_layers=1, n_heads=2, dim_feedforward=64, head_hidden_dim=64, intent_dim=32,
                       intent_heads=2, intent_past_layers=1, intent_future_layers=1, intent_decoder_layers=1,

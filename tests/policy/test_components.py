@@ -212,6 +212,41 @@ def test_intent_frame_zero_output_is_the_constant_velocity_extrapolation():
     torch.testing.assert_close(held[..., :3], metres[:, -1:, :3].expand(3, 100, 3))
 
 
+def test_intent_frame_position_units_grow_with_the_horizon():
+    from lerobot_policy_idagc.intent_frame import IntentFrame
+
+    frame = IntentFrame(INTENT_STATS, "observation.human", "intent.future", 0.05, constant_velocity=True)
+    past = torch.randn(2, 50, 12)
+    anchor = frame.anchor(past)
+    ones = torch.zeros(2, 100, 6)
+    ones[..., :3] = 1.0
+    moved = frame.decode_future(ones, anchor) - frame.decode_future(torch.zeros(2, 100, 6), anchor)
+    # One model unit is 0.5 mm at the first 10 ms step and 5 cm at the 1 s horizon.
+    expected = (torch.arange(1, 101) / 100 * 0.05).view(1, 100, 1).expand(2, 100, 3)
+    torch.testing.assert_close(moved[..., :3], expected)
+    assert not moved[..., 3:].any()
+
+
+def test_hie_patches_tokens_and_keeps_the_sample_shapes():
+    hie = HumanIntentEncoder(input_dim=12, output_dim=6, obs_window=50, future_window=100, dim=16, heads=2,
+                             dim_feedforward=32, past_layers=1, future_layers=1, decoder_layers=1, latent_dim=4,
+                             dropout=0.0, patch=10).eval()
+    assert hie.past_pos.shape == (5, 16) and hie.future_pos.shape == (10, 16)
+    past, future = torch.randn(2, 50, 12), torch.randn(2, 100, 6)
+    mask = torch.ones(2, 100)
+    mask[0] = 0  # the last frame of an episode: no future sample inside it
+    mask[1, 65:] = 0  # padding from mid-patch: the whole patch 60..69 is left out
+    out = hie(past, future, mask)
+    assert out.future.shape == (2, 100, 6) and torch.isfinite(out.posterior.mean).all()
+    changed = future.clone()
+    changed[1, 60:] += 5.0
+    torch.testing.assert_close(hie(past, changed, mask).posterior.mean, out.posterior.mean)
+    changed[1, 55] += 5.0  # a sample of a complete patch reaches the posterior
+    assert (hie(past, changed, mask).posterior.mean[1] - out.posterior.mean[1]).abs().max() > 1e-5
+    with pytest.raises(ValueError, match="must divide obs_window"):
+        HumanIntentEncoder(12, 6, 50, 100, 16, 2, 32, 1, 1, 1, 4, 0.0, patch=7)
+
+
 def test_action_anchor_zero_offsets_hold_the_current_pose():
     from lerobot_policy_idagc.action_anchor import ActionAnchor
 

@@ -235,3 +235,10 @@ def test_compliance_moves_physical_set_points_by_the_push(synthetic_dataset_root
     torch.testing.assert_close(chunk[..., 3:], head[..., 3:])
     with pytest.raises(ValueError, match="physical_compliance_stiffness=null"):
         build_tiny_policy(synthetic_dataset_root, physical_compliance_stiffness=100.0, use_force=False)
+
+
+def test_intent_patch_that_does_not_divide_the_windows_is_an_error_naming_the_fix():
+    from lerobot_policy_idagc import IDAGCConfig
+
+    with pytest.raises(ValueError, match=r"intent_patch_size \(7\) must divide.*--policy.intent_patch_size=10"):
+        IDAGCConfig(intent_patch_size=7)

@@ -85,7 +85,8 @@ def test_policy_and_baselines_train_on_split_json_and_the_held_out_profile_is_re
     held_out = f"held-out profile {split['held_out_profile']}"
     if split["held_out_episodes"]:
         held_rows = [line for line in text.splitlines() if re.match(rf"\| [^|]+ \| {held_out} \|", line)]
-        assert len(held_rows) == 5  # the HIE and four baselines
-        assert held_out not in text.split("HIE e_avg / best baseline e_avg:")[1].splitlines()[0]
+        assert len(held_rows) == 6  # the policy's HIE, the HIE alone and four baselines
+        ratio_lines = text.split("e_avg / best baseline e_avg")[1].split("\n\n")[0]
+        assert "- IDAGC (HIE): all" in ratio_lines and held_out not in ratio_lines
     else:
         assert f"no episode of the held-out profile {split['held_out_profile']}" in text
