@@ -37,10 +37,12 @@ def test_rotation_vector_round_trip_and_tool_down():
     np.testing.assert_allclose(tool_matrix(np.zeros(3)) @ [0, 0, 1], [0, 0, -1])  # tool z points down
 
 
-def pushing_sim(force: float, noise: bool = False):
+def pushing_sim(force: float, noise: bool = False, joint_friction: bool = True):
     """The arm holding still at a tool-down pose, with a human that pushes the handle with a constant
     force (its latent point is 10 km away in the push direction, so the force sits at its limit)."""
     sim = UR5Sim(obs_window=50, ft_noise_std=(0.1, 0.005) if noise else (0.0, 0.0))
+    if not joint_friction:
+        sim.model.dof_frictionloss[:6] = 0.0
     profile = dataclasses.replace(PROFILES["nominal"], damping=0.0, max_force=force, force_noise=0.0)
     rng = np.random.default_rng(0)
     human = ScriptedHuman(profile, rng, np.array([1.0, 0.0, 0.3]))
@@ -51,8 +53,9 @@ def pushing_sim(force: float, noise: bool = False):
 
 @pytest.mark.parametrize("direction", [(1.0, 0.0, 0.0), (0.0, -1.0, 0.0), (0.0, 0.0, -1.0), (0.6, 0.0, 0.8)])
 def test_static_push_deflects_ee_by_force_over_stiffness(direction):
+    """The controller's compliance law, on the arm without its joint friction."""
     force = 12.0
-    sim, human = pushing_sim(force)
+    sim, human = pushing_sim(force, joint_friction=False)
     rest = sim.ee_pos.copy()
     direction = np.asarray(direction)
     human.grab(sim.data.time, sim.handle_pos)
@@ -60,6 +63,19 @@ def test_static_push_deflects_ee_by_force_over_stiffness(direction):
     sim.run_ticks(300)
     np.testing.assert_allclose(sim.ee_pos - rest, force / STIFFNESS * direction, atol=2e-4)
     assert np.linalg.norm(sim.ee_vel) < 1e-3
+
+
+def test_joint_friction_takes_part_of_a_static_push():
+    """With the gearboxes' friction the same push deflects the arm less: friction carries the rest."""
+    deflections = []
+    for joint_friction in (False, True):
+        sim, human = pushing_sim(12.0, joint_friction=joint_friction)
+        rest = sim.ee_pos.copy()
+        human.grab(sim.data.time, sim.handle_pos)
+        human.move_to(sim.handle_pos + np.array([1e4, 0.0, 0.0]), speed_scale=1e9)
+        sim.run_ticks(300)
+        deflections.append(sim.ee_pos[0] - rest[0])
+    assert 0.0 < deflections[1] < 0.8 * deflections[0], deflections
 
 
 def test_ft_reading_equals_applied_human_force_static():

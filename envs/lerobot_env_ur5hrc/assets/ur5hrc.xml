@@ -62,33 +62,35 @@
 
     <camera name="front" pos="1.25 0 0.8" xyaxes="0 1 0 -0.707 0 0.707" fovy="40"/>
 
-    <!-- UR5 -->
+    <!-- UR5. frictionloss: the gearboxes' Coulomb friction (N m; shoulder/elbow joints 2, wrist 0.5).
+         Without it the gravity-compensated arm is nearly frictionless, the human's and the robot's forces
+         cancel whenever the arm moves steadily, and the pHRI angle measures nothing but accelerations. -->
     <body name="base" pos="0 0 0">
       <geom name="base" type="cylinder" size="0.075 0.04" pos="0 0 0.04" material="dark"/>
       <body name="link1">
-        <joint name="q1" axis="0 0 1" armature="1.0"/>
+        <joint name="q1" axis="0 0 1" armature="1.0" frictionloss="2.0"/>
         <inertial pos="0 0 0.06" mass="3.7" diaginertia="0.0103 0.0103 0.0067"/>
         <geom type="cylinder" size="0.06 0.05" pos="0 0 0.07" material="robot_blue"/>
         <body name="link2" pos="0 0 0.089159" quat="0.70710678 0.70710678 0 0">
-          <joint name="q2" axis="0 0 1" armature="1.0"/>
+          <joint name="q2" axis="0 0 1" armature="1.0" frictionloss="2.0"/>
           <inertial pos="-0.2125 0 0.136" mass="8.393" diaginertia="0.015 0.134 0.134"/>
           <geom type="cylinder" size="0.06 0.07" pos="0 0 0.07" material="robot_blue"/>
           <geom type="capsule" fromto="0 0 0.136 -0.425 0 0.136" size="0.05" material="robot_grey"/>
           <body name="link3" pos="-0.425 0 0">
-            <joint name="q3" axis="0 0 1" armature="0.8"/>
+            <joint name="q3" axis="0 0 1" armature="0.8" frictionloss="2.0"/>
             <inertial pos="-0.196 0 0.0165" mass="2.33" diaginertia="0.004 0.031 0.031"/>
             <geom type="cylinder" size="0.05 0.07" pos="0 0 0.07" material="robot_blue"/>
             <geom type="capsule" fromto="0 0 0.02 -0.39225 0 0.02" size="0.04" material="robot_grey"/>
             <body name="link4" pos="-0.39225 0 0">
-              <joint name="q4" axis="0 0 1" armature="0.3"/>
+              <joint name="q4" axis="0 0 1" armature="0.3" frictionloss="0.5"/>
               <inertial pos="0 0 0.09" mass="1.219" diaginertia="0.0022 0.0022 0.0021"/>
               <geom type="cylinder" size="0.045 0.055" pos="0 0 0.06" material="robot_blue"/>
               <body name="link5" pos="0 0 0.10915" quat="0.70710678 0.70710678 0 0">
-                <joint name="q5" axis="0 0 1" armature="0.3"/>
+                <joint name="q5" axis="0 0 1" armature="0.3" frictionloss="0.5"/>
                 <inertial pos="0 0 0.05" mass="1.219" diaginertia="0.0022 0.0022 0.0021"/>
                 <geom type="cylinder" size="0.045 0.05" pos="0 0 0.045" material="robot_blue"/>
                 <body name="link6" pos="0 0 0.09465" quat="0.70710678 -0.70710678 0 0">
-                  <joint name="q6" axis="0 0 1" armature="0.2"/>
+                  <joint name="q6" axis="0 0 1" armature="0.2" frictionloss="0.5"/>
                   <inertial pos="0 0 0.06" mass="0.1879" diaginertia="0.00013 0.00013 0.00018"/>
                   <geom type="cylinder" size="0.04 0.035" pos="0 0 0.045" material="robot_grey"/>
                   <body name="flange" pos="0 0 0.0823">
