@@ -19,10 +19,9 @@ from gymnasium import spaces
 from .ft_sensor import FORCE_RANGE, TORQUE_RANGE
 from .human import get_profile
 from .rendering import CameraRenderer
-from .sim import UR5Sim
+from .sim import TICKS_PER_STEP, UR5Sim
 from .tasks import make_task
 
-TICKS_PER_STEP = 10
 CAMERAS = ("front", "wrist")
 ACTION_LOW = np.array([0.20, -0.65, 0.0, -0.5, -0.5, -np.pi / 2, 0.0], dtype=np.float32)
 ACTION_HIGH = np.array([0.80, 0.65, 0.55, 0.5, 0.5, np.pi / 2, 1.0], dtype=np.float32)
@@ -146,7 +145,7 @@ class UR5HRCEnv(gym.Env):
 
     def _info(self, intent_changed: bool, success: bool = False) -> dict:
         sim, human = self.sim, self._task.human
-        trace = sim.tick_trace.astype(np.float32)  # the step's controller ticks (none after reset)
+        trace = sim.tick_trace.astype(np.float32)  # the step's controller ticks (NaN after reset)
         return {
             "is_success": bool(success),
             "mode": int(self._task.mode),

@@ -25,6 +25,7 @@ from .kinematics import cross3, tool_matrix, tool_rotvec
 PHYSICS_DT = 0.002
 CONTROL_DT = 0.01
 PHYSICS_STEPS_PER_TICK = 5
+TICKS_PER_STEP = 10  # controller ticks per 10 Hz policy (env) step
 FINGER_TRAVEL = 0.04  # m per finger
 ARM_DOF = 6
 FT_BATCH_TICKS = 10  # F/T batch size: one env step
@@ -86,8 +87,9 @@ class UR5Sim:
         self._motion_row = np.zeros(6)
         self._human_row = np.zeros(6)
         # Per controller tick of the last `run_ticks`: f_h, f_r (base frame, the tick's applied forces) and
-        # the TCP position after the tick, so pHRI metrics can be computed at 100 Hz.
-        self.tick_trace = np.zeros((0, 9))
+        # the TCP position after the tick, so pHRI metrics can be computed at 100 Hz. NaN rows after a reset:
+        # one policy step's shape always, so vector envs can stack the infos of an env that just reset.
+        self.tick_trace = np.full((TICKS_PER_STEP, 9), np.nan)
         self._rng = np.random.default_rng(0)
         # Views into MjData, made once: attribute access on MjData builds a new array every time.
         d = self.data
@@ -115,7 +117,7 @@ class UR5Sim:
         self.gripper_command = 0.0
         self.contact_obstacle = False
         self.human = human
-        self.tick_trace = np.zeros((0, 9))
+        self.tick_trace = np.full((TICKS_PER_STEP, 9), np.nan)
         self._rng = rng
         mujoco.mj_forward(m, d)
         self._sense()

@@ -38,10 +38,22 @@ def _displacement(controller, steps: int = 15) -> np.ndarray:
     return obs["agent_pos"][7:10] - start
 
 
+def test_vector_env_steps_through_an_autoreset():
+    """lerobot-eval's batched envs stack the infos of an env that just reset with those of one that stepped."""
+    envs = gym.vector.SyncVectorEnv([lambda n=n: gym.make(GYM_ID, render_cameras=False, max_episode_steps=n)
+                                     for n in (1, 3)])
+    obs, _ = envs.reset(seed=100_000)
+    for _ in range(3):  # env 0 ends at every step and resets on the next
+        obs, _, _, _, info = envs.step(np.stack([AdmittanceController()({k: v[i] for k, v in obs.items()})
+                                                 for i in range(2)]))
+    assert info["f_h_ticks"].shape == (2, 10, 3)
+    envs.close()
+
+
 def test_step_info_carries_the_steps_ten_controller_ticks():
     env = gym.make(GYM_ID, render_cameras=False)
     obs, info = env.reset(seed=100_000)
-    assert info["f_h_ticks"].shape == (0, 3)  # no tick has run yet
+    assert info["f_h_ticks"].shape == (10, 3) and np.isnan(info["f_h_ticks"]).all()  # no tick has run yet
     for _ in range(3):
         obs, _, _, _, info = env.step(AdmittanceController()(obs))
     for key in ("f_h", "f_r", "ee_pos"):
