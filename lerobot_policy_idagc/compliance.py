@@ -29,16 +29,14 @@ def rotvec_to_matrix(rotvec: Tensor) -> Tensor:
 
 
 class Compliance(nn.Module):
-    """Buffers (saved with the policy): the force window's mean/std, to undo the preprocessor's normalization."""
+    """Buffers: the force window's mean/std, to undo the preprocessor's normalization. Every policy that reads
+    the force saves them, so the switch can be turned on at acting time for a checkpoint trained without it."""
 
-    def __init__(self, dataset_stats: dict | None, force_key: str, stiffness: float):
+    def __init__(self, dataset_stats: dict | None, force_key: str):
         super().__init__()
-        if stiffness <= 0:
-            raise ValueError(f"physical_compliance_stiffness must be positive (N/m), got {stiffness}")
         mean, std = mean_std(dataset_stats, force_key, slice(-6, None)) or (torch.zeros(6), torch.ones(6))
         self.register_buffer("force_mean", mean.clone())
         self.register_buffer("force_std", std.clone())
-        self.stiffness = stiffness
 
     def push(self, force: Tensor, rotvec: Tensor) -> Tensor:
         """Normalized F/T window (B, T, 6) and EE rotation vector (B, 3) -> the push in the base frame (B, 3), N."""
@@ -46,8 +44,10 @@ class Compliance(nn.Module):
         rotation = rotvec_to_matrix(rotvec) @ R_TOOL_DOWN.to(rotvec)
         return (rotation @ newest.unsqueeze(-1)).squeeze(-1)
 
-    def forward(self, force: Tensor, rotvec: Tensor) -> Tensor:
-        """The set-point offset (B, 3) in metres: the push beyond the deadband over the stiffness."""
+    def forward(self, force: Tensor, rotvec: Tensor, stiffness: float) -> Tensor:
+        """The set-point offset (B, 3) in metres: the push beyond the deadband over the stiffness (N/m)."""
+        if stiffness <= 0:
+            raise ValueError(f"physical_compliance_stiffness must be positive (N/m), got {stiffness}")
         push = self.push(force, rotvec)
         norm = push.norm(dim=-1, keepdim=True)
-        return push * (1 - DEADBAND_N / norm.clamp_min(1e-9)).clamp_min(0) / self.stiffness
+        return push * (1 - DEADBAND_N / norm.clamp_min(1e-9)).clamp_min(0) / stiffness

@@ -86,8 +86,7 @@ class IDAGCNetwork(nn.Module):
         self.action_anchor = (ActionAnchor(dataset_stats, config.state_key, "action", config.action_anchor_state_indices,
                                            config.action_offset_scales)
                               if config.action_anchor_state_indices else None)
-        self.compliance = (Compliance(dataset_stats, config.force_key, config.physical_compliance_stiffness)
-                           if config.physical_compliance_stiffness is not None else None)
+        self.compliance = Compliance(dataset_stats, config.force_key) if config.use_force else None
 
     def encode_observation(self, batch: dict[str, Tensor]) -> Tensor:
         """[task, views..., state, force] tokens: (B, N_obs, D)."""
@@ -172,8 +171,9 @@ class IDAGCNetwork(nn.Module):
             steps = ((times + cfg.intent_setpoint_lookahead_s) * cfg.intent_rate_hz).round().long() - 1
             offset = out.intent_anchor[:, :3] - pose[:, :3]
             positions = future[:, steps.clamp(0, future.shape[1] - 1), :3] - offset.unsqueeze(1)
-        if self.compliance is not None:
-            positions = positions + self.compliance(batch[cfg.force_key], pose[:, 3:6]).unsqueeze(1)
+        if cfg.physical_compliance_stiffness is not None:
+            positions = positions + self.compliance(batch[cfg.force_key], pose[:, 3:6],
+                                                    cfg.physical_compliance_stiffness).unsqueeze(1)
         mode = self.gating_mode(out.mode_logits, out.gating_mode, positions.shape[0], positions.device)
         physical = (mode == MODE_PHYSICAL).view(-1, 1, 1)
         return torch.cat([torch.where(physical, anchor.normalize(positions), out.actions[..., :3]),

@@ -183,6 +183,10 @@ def _acting_variants(runner, checkpoint, device: str, env_options: dict) -> dict
             # Ensembling averages set-points predicted up to a chunk ago: smooth, but late to the human's push.
             variants[f"IDAGC + compliance ({baselines.ADMITTANCE_STIFFNESS:.0f} N/m), newest chunk"] = {
                 **compliance, "temporal_ensemble_coeff": None}
+        if config.use_intent and config.intent_setpoint_lookahead_s is None:
+            variants["IDAGC + intent set-point + compliance, newest chunk"] = {
+                **compliance, "temporal_ensemble_coeff": None,
+                "intent_setpoint_lookahead_s": INTENT_SETPOINT_LOOKAHEAD_S}
     return {name: (PolicyController(PolicyRunner(checkpoint, device, overrides)), env_options)
             for name, overrides in variants.items()}
 

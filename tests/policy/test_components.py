@@ -301,14 +301,14 @@ def test_compliance_pushes_the_set_point_along_the_base_frame_force():
     torch.testing.assert_close(rotvec_to_matrix(rotvecs) @ torch.diag(torch.tensor([1.0, -1.0, -1.0])), expected,
                                atol=1e-5, rtol=0)
     stats = {"observation.force": {"mean": [1.0, 0, 0, 0, 0, 0], "std": [2.0, 2.0, 2.0, 1, 1, 1]}}
-    compliance = Compliance(stats, "observation.force", stiffness=200.0)
+    compliance = Compliance(stats, "observation.force")
     sensor = torch.zeros(2, 50, 6)
     sensor[0, -5:, :3] = torch.tensor([11.0, 0.0, 0.0])  # 11 N along sensor x, in dataset units
     sensor[1, -5:, :3] = torch.tensor([0.3, 0.0, 0.0])  # inside the 0.5 N deadband
     normalized = (sensor - torch.tensor(stats["observation.force"]["mean"])) / torch.tensor(
         stats["observation.force"]["std"])
     yaw = torch.tensor([[0.0, 0.0, math.pi / 2], [0.0, 0.0, 0.0]])  # tool turned 90 deg about the base z
-    offset = compliance(normalized, yaw)
+    offset = compliance(normalized, yaw, 200.0)
     push = torch.from_numpy(tool_matrix(yaw[0].double().numpy())).float() @ torch.tensor([11.0, 0, 0])
     torch.testing.assert_close(compliance.push(normalized, yaw)[0], push, atol=1e-5, rtol=0)
     torch.testing.assert_close(offset[0], push / push.norm() * (11.0 - 0.5) / 200.0, atol=1e-6, rtol=0)

@@ -228,13 +228,27 @@ def test_compliance_moves_physical_set_points_by_the_push(synthetic_dataset_root
         policy.network.mode_head.mlp[-1].bias.copy_(torch.tensor([0.0, 0.0, 1e3]))  # the head says physical
         head = post(policy.network(batch, sample_z=False).actions)
         offset = policy.network.compliance(batch["observation.force"], policy.network.action_anchor.pose(
-            batch["observation.state"])[:, 3:6])
+            batch["observation.state"])[:, 3:6], 100.0)
     assert offset.abs().max() > 1e-3, "the synthetic spring force must push"
     chunk = post(policy.predict_action_chunk(batch))
     torch.testing.assert_close(chunk[..., :3], head[..., :3] + offset.unsqueeze(1), atol=1e-5, rtol=0)
     torch.testing.assert_close(chunk[..., 3:], head[..., 3:])
     with pytest.raises(ValueError, match="physical_compliance_stiffness=null"):
         build_tiny_policy(synthetic_dataset_root, physical_compliance_stiffness=100.0, use_force=False)
+
+
+def test_compliance_switched_on_at_acting_time_reads_the_force_in_newtons(synthetic_dataset_root, build_tiny_policy,
+                                                                          tmp_path):
+    """A checkpoint trained without the switch carries the force statistics the switch needs."""
+    import dataclasses
+
+    policy, *_, meta = build_tiny_policy(synthetic_dataset_root)
+    policy.save_pretrained(tmp_path)
+    config = dataclasses.replace(policy.config, physical_compliance_stiffness=300.0)
+    loaded = IDAGCPolicy.from_pretrained(tmp_path, config=config)
+    std = torch.as_tensor(meta.stats["observation.force"]["std"], dtype=torch.float32).reshape(-1, 6)[-1]
+    torch.testing.assert_close(loaded.network.compliance.force_std, std)
+    assert not torch.allclose(loaded.network.compliance.force_std, torch.ones(6))
 
 
 def test_intent_patch_that_does_not_divide_the_windows_is_an_error_naming_the_fix():
