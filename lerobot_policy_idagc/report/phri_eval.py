@@ -162,6 +162,11 @@ def _check_inputs(seeds, profiles) -> tuple[list[int], list[str]]:
 INTENT_SETPOINT_LOOKAHEAD_S = 0.15  # the experts' lookahead on the human's latent path
 
 
+# The switches together: chosen on seeds 200000..200003 x 5 profiles (never the report's) among lookahead
+# {0.05, 0.1, 0.15, 0.3} s x stiffness {150, 300, 500, 800} N/m, with the CPU-sized checkpoint.
+COMBINED_LOOKAHEAD_S, COMBINED_STIFFNESS = 0.1, 500.0
+
+
 def _acting_variants(runner, checkpoint, device: str, env_options: dict) -> dict:
     """The same IDAGC checkpoint with inference-only switches of physical interaction turned on (when the
     checkpoint has them off): what the HIE's predicted trajectory, compliance and acting on the newest chunk
@@ -184,9 +189,10 @@ def _acting_variants(runner, checkpoint, device: str, env_options: dict) -> dict
             variants[f"IDAGC + compliance ({baselines.ADMITTANCE_STIFFNESS:.0f} N/m), newest chunk"] = {
                 **compliance, "temporal_ensemble_coeff": None}
         if config.use_intent and config.intent_setpoint_lookahead_s is None:
-            variants["IDAGC + intent set-point + compliance, newest chunk"] = {
-                **compliance, "temporal_ensemble_coeff": None,
-                "intent_setpoint_lookahead_s": INTENT_SETPOINT_LOOKAHEAD_S}
+            variants[f"IDAGC + intent set-point ({COMBINED_LOOKAHEAD_S} s) + compliance "
+                     f"({COMBINED_STIFFNESS:.0f} N/m), newest chunk"] = {
+                "intent_setpoint_lookahead_s": COMBINED_LOOKAHEAD_S,
+                "physical_compliance_stiffness": COMBINED_STIFFNESS, "temporal_ensemble_coeff": None}
     return {name: (PolicyController(PolicyRunner(checkpoint, device, overrides)), env_options)
             for name, overrides in variants.items()}
 
