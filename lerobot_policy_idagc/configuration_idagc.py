@@ -126,13 +126,16 @@ class IDAGCConfig(PreTrainedConfig):
     # HIE predicts the human's hand k / control_rate_hz + this many seconds ahead, less the hand-to-EE offset
     # (the experts' rule, with the predicted intent instead of the privileged one). None: the action head's.
     # Acting only, and only with the HIE (use_intent=false switches it off).
-    # Off by default: with an HIE no better than constant velocity it is positive velocity feedback
-    # (a set-point 0.15 s ahead of the measured motion, against the impedance controller's damping).
+    # Off by default, like the two switches below: alone it gains little; with compliance and
+    # physical_newest_chunk it is the README's best measured acting in physical interaction.
     intent_setpoint_lookahead_s: float | None = None
     control_rate_hz: float = 10.0  # policy steps per second (dataset fps): the spacing of chunk steps
     # Compliance in physical interaction (acting only): the x, y, z set-points move by the human's push
     # (F/T, base frame) over this stiffness in N/m, so the human can always override the policy. None: off.
     physical_compliance_stiffness: float | None = None
+    # Acting only: in physical interaction act on the newest chunk, elsewhere on the temporal ensemble,
+    # which averages set-points predicted up to a chunk ago and so lags the human's push.
+    physical_newest_chunk: bool = False
 
     # Loss: alpha * KL + beta * recon + gamma * BC + mode_weight * CE.
     alpha: float = 1.0

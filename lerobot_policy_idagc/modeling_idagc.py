@@ -11,7 +11,7 @@ from lerobot.policies.pretrained import PreTrainedPolicy
 from lerobot.utils.constants import ACTION
 from torch import Tensor
 
-from .configuration_idagc import IDAGCConfig
+from .configuration_idagc import MODE_PHYSICAL, IDAGCConfig
 from .ensembling import TemporalEnsembler
 from .model_card import idagc_model_card
 from .network import IDAGCNetwork
@@ -129,16 +129,26 @@ class IDAGCPolicy(PreTrainedPolicy):
         In physical interaction the acting switches may shape the x, y, z set-points: the HIE's predicted
         hand trajectory (intent_setpoint_lookahead_s) and compliance (physical_compliance_stiffness).
         """
+        return self._chunk_and_mode(batch)[0]
+
+    def _chunk_and_mode(self, batch: dict[str, Tensor]) -> tuple[Tensor, Tensor]:
+        """The acted chunk (B, chunk, A) and the collaboration mode (B,) it was acted in."""
         self.eval()
         out = self.network(batch, sample_z=False, decode_intent=self.config.follows_intent)
-        return self.network.physical_setpoints(out, batch) if self.config.shapes_physical_setpoints else out.actions
+        chunk = self.network.physical_setpoints(out, batch) if self.config.shapes_physical_setpoints else out.actions
+        mode = self.network.gating_mode(out.mode_logits, out.gating_mode, chunk.shape[0], chunk.device)
+        return chunk, mode
 
     @torch.inference_mode()
     def select_action(self, batch: dict[str, Tensor], **kwargs) -> Tensor:
         """(B, A): the ensembled action (a model call every step), or the next queued one of a plain chunk."""
         self.eval()
         if self.ensembler is not None:
-            return self.ensembler.update(self.predict_action_chunk(batch))
+            chunk, mode = self._chunk_and_mode(batch)
+            action = self.ensembler.update(chunk)
+            if self.config.physical_newest_chunk:
+                action = torch.where((mode == MODE_PHYSICAL).unsqueeze(-1), chunk[:, 0], action)
+            return action
         if not self._action_queue:
             chunk = self.predict_action_chunk(batch)[:, : self.config.n_action_steps]
             self._action_queue.extend(chunk.transpose(0, 1))

@@ -326,10 +326,11 @@ Held-out human profile:
 Closed loop on PHRIObstacle-v0, seeds {phri["seeds"][0]}..{phri["seeds"][-1]} per profile (never recorded).
 theta, I_ASST and mu over the physical-interaction phase at 100 Hz, W (signed: negative when the robot drags
 the human) over the whole episode; "expert (privileged)" reads the human's hidden intent and is a reference.
-"IDAGC + ..." rows act with the same checkpoint and one inference-only switch on: x, y, z set-points from the
+"IDAGC + ..." rows act with the same checkpoint and inference-only switches on: x, y, z set-points from the
 HIE's predicted hand trajectory (`--policy.intent_setpoint_lookahead_s`), or moved by the human's push over the
 admittance baseline's stiffness (`--policy.physical_compliance_stiffness`), and "newest chunk" acts on the
-newest prediction instead of the temporal ensemble (`--policy.temporal_ensemble_coeff=null`).
+newest prediction instead of the temporal ensemble in physical interaction (`--policy.physical_newest_chunk=true`);
+the combined row's lookahead and stiffness were chosen on seeds from 200000, which this table never uses.
 Goals: IDAGC theta < 60 deg, mu > 0.8, W <= 0.5x full-time admittance.
 
 {markdown_table([r for r in phri["rows"] if r["profile"] == "all"])}

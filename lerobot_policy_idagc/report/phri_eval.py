@@ -163,7 +163,8 @@ INTENT_SETPOINT_LOOKAHEAD_S = 0.15  # the experts' lookahead on the human's late
 
 
 # The switches together: chosen on seeds 200000..200003 x 5 profiles (never the report's) among lookahead
-# {0.05, 0.1, 0.15, 0.3} s x stiffness {150, 300, 500, 800} N/m, with the CPU-sized checkpoint.
+# {0.05, 0.1, 0.15, 0.3} s x stiffness {150, 300, 500, 800} N/m, with the CPU-sized checkpoint acting on the
+# newest chunk throughout.
 COMBINED_LOOKAHEAD_S, COMBINED_STIFFNESS = 0.1, 500.0
 
 
@@ -187,12 +188,12 @@ def _acting_variants(runner, checkpoint, device: str, env_options: dict) -> dict
         if config.temporal_ensemble_coeff is not None:
             # Ensembling averages set-points predicted up to a chunk ago: smooth, but late to the human's push.
             variants[f"IDAGC + compliance ({baselines.ADMITTANCE_STIFFNESS:.0f} N/m), newest chunk"] = {
-                **compliance, "temporal_ensemble_coeff": None}
-        if config.use_intent and config.intent_setpoint_lookahead_s is None:
-            variants[f"IDAGC + intent set-point ({COMBINED_LOOKAHEAD_S} s) + compliance "
-                     f"({COMBINED_STIFFNESS:.0f} N/m), newest chunk"] = {
-                "intent_setpoint_lookahead_s": COMBINED_LOOKAHEAD_S,
-                "physical_compliance_stiffness": COMBINED_STIFFNESS, "temporal_ensemble_coeff": None}
+                **compliance, "physical_newest_chunk": True}
+            if config.use_intent and config.intent_setpoint_lookahead_s is None:
+                variants[f"IDAGC + intent set-point ({COMBINED_LOOKAHEAD_S} s) + compliance "
+                         f"({COMBINED_STIFFNESS:.0f} N/m), newest chunk"] = {
+                    "intent_setpoint_lookahead_s": COMBINED_LOOKAHEAD_S,
+                    "physical_compliance_stiffness": COMBINED_STIFFNESS, "physical_newest_chunk": True}
     return {name: (PolicyController(PolicyRunner(checkpoint, device, overrides)), env_options)
             for name, overrides in variants.items()}
 

@@ -85,6 +85,26 @@ def test_plain_chunk_execution_queues_n_action_steps(synthetic_dataset_root, bui
     assert len(policy._action_queue) == 3
 
 
+def test_physical_newest_chunk_acts_on_the_newest_chunk_only_in_physical_interaction(
+        synthetic_dataset_root, build_tiny_policy, load_training_batch):
+    policy, pre, _, _ = build_tiny_policy(synthetic_dataset_root, physical_newest_chunk=True)
+    raw, _ = load_training_batch(synthetic_dataset_root, policy.config)
+    obs = pre(_observation(raw))
+    ensembled = []
+    for mode in (2, 1):  # the head says physical, then remote
+        with torch.no_grad():
+            policy.network.mode_head.mlp[-1].bias.copy_(torch.nn.functional.one_hot(torch.tensor(mode), 3) * 1e3)
+        policy.reset()
+        steps = []
+        for k in range(3):  # the observation moves, so the newest chunk and the ensemble differ
+            moved = {**obs, "observation.state": obs["observation.state"] + 0.3 * k}
+            steps.append((policy.predict_action_chunk(moved)[:, 0], policy.select_action(moved)))
+        ensembled.append(steps)
+    for newest, acted in ensembled[0]:
+        torch.testing.assert_close(acted, newest)
+    assert (ensembled[1][-1][1] - ensembled[1][-1][0]).abs().max() > 1e-4, "remote: the ensemble, not the newest"
+
+
 def test_predict_intent_samples_futures_in_dataset_units(synthetic_dataset_root, build_tiny_policy,
                                                          load_training_batch):
     torch.manual_seed(0)
