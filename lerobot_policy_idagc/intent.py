@@ -10,9 +10,9 @@ the posterior q(Z|X,Y); the decoder turns Z and the past features into Y.
 Z comes from the posterior in training and from the prior at inference.
 
 Each token is a patch of `patch` consecutive samples (0.1 s at 100 Hz with the
-default 10): 5 past and 10 future tokens instead of 50 and 100. Attention over
-the 150 single-sample tokens cost about 65 % of a CPU-sized training step, and a
-0.1 s patch carries the velocity and acceleration a single sample does not.
+default 10): 5 past and 10 future tokens instead of 50 and 100. Over single-sample
+tokens the HIE took about 65 % of a CPU-sized training forward pass, and a 0.1 s
+patch also shows the acceleration that a single sample does not.
 """
 
 from dataclasses import dataclass
