@@ -14,6 +14,7 @@ import numpy as np
 import torch
 
 from ..baselines._torch_base import TorchBaseline, to_relative
+from ..baselines.constant_velocity import ConstantVelocityBaseline
 from ..intent import HumanIntentEncoder
 
 RATE_HZ = 100.0
@@ -25,13 +26,6 @@ def _residual_units(horizon: int) -> np.ndarray:
     units = np.ones((horizon, 6), np.float32)
     units[:, :3] = (np.arange(1, horizon + 1, dtype=np.float32) / horizon)[:, None]
     return units
-
-
-def _constant_velocity(Xr: np.ndarray, horizon: int) -> np.ndarray:
-    """(N, horizon, 6) extrapolation of the newest sample of a relative window (its position is 0)."""
-    v0 = Xr[:, -1:, 3:6]
-    t = (np.arange(1, horizon + 1, dtype=np.float32) / RATE_HZ)[None, :, None]
-    return np.concatenate([t * v0, np.broadcast_to(v0, (len(Xr), horizon, 3))], axis=-1)
 
 
 class HIEAlone(TorchBaseline):
@@ -50,7 +44,11 @@ class HIEAlone(TorchBaseline):
 
     def _training_data(self, X, Y, mask):
         Xr, Yr, _ = to_relative(X, Y)
-        return Xr, (Yr - _constant_velocity(Xr, self.horizon)) / _residual_units(self.horizon), mask
+        return Xr, (Yr - self._reference(Xr)) / _residual_units(self.horizon), mask
+
+    def _reference(self, Xr: np.ndarray) -> np.ndarray:
+        """Constant-velocity extrapolation of a relative window (its newest position is 0)."""
+        return ConstantVelocityBaseline(RATE_HZ, self.horizon).predict(Xr)
 
     def _loss(self, xn, yn, w):
         out = self.net(xn, yn, w)
@@ -59,7 +57,7 @@ class HIEAlone(TorchBaseline):
 
     def _absolute(self, residual: torch.Tensor, Xr: np.ndarray, p0: np.ndarray) -> np.ndarray:
         y = self.y_norm.inverse(residual.detach().numpy()) * _residual_units(self.horizon)
-        y += _constant_velocity(Xr, self.horizon)
+        y += self._reference(Xr)
         y[..., :3] += p0
         return y
 
