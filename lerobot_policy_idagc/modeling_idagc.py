@@ -135,9 +135,9 @@ class IDAGCPolicy(PreTrainedPolicy):
         """The acted chunk (B, chunk, A) and the collaboration mode (B,) it was acted in."""
         self.eval()
         out = self.network(batch, sample_z=False, decode_intent=self.config.follows_intent)
-        chunk = self.network.physical_setpoints(out, batch) if self.config.shapes_physical_setpoints else out.actions
-        mode = self.network.gating_mode(out.mode_logits, out.gating_mode, chunk.shape[0], chunk.device)
-        return chunk, mode
+        mode = self.network.gating_mode(out.mode_logits, out.gating_mode, out.actions.shape[0], out.actions.device)
+        shaped = self.config.shapes_physical_setpoints
+        return (self.network.physical_setpoints(out, batch, mode) if shaped else out.actions), mode
 
     @torch.inference_mode()
     def select_action(self, batch: dict[str, Tensor], **kwargs) -> Tensor:

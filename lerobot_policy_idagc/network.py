@@ -155,12 +155,13 @@ class IDAGCNetwork(nn.Module):
             return actions
         return self.action_anchor.head_units(actions, batch[self.config.state_key])
 
-    def physical_setpoints(self, out: NetworkOutput, batch: dict[str, Tensor]) -> Tensor:
+    def physical_setpoints(self, out: NetworkOutput, batch: dict[str, Tensor], mode: Tensor) -> Tensor:
         """The chunk with its x, y, z set-points shaped, in physical interaction, by the acting switches.
 
         Intent (follows_intent): set-point k = predicted hand position at k / control_rate_hz + lookahead,
         minus the hand's offset from the EE now (the hand holds the EE handle). Compliance: every set-point
-        moves by the human's push over the stiffness. Normalized action units in and out.
+        moves by the human's push over the stiffness. `mode` (B,) is the acting mode (gating_mode). Normalized
+        action units in and out.
         """
         cfg, anchor = self.config, self.action_anchor
         pose = anchor.pose(batch[cfg.state_key])  # (B, n) the EE pose now, dataset units
@@ -174,7 +175,6 @@ class IDAGCNetwork(nn.Module):
         if cfg.physical_compliance_stiffness is not None:
             positions = positions + self.compliance(batch[cfg.force_key], pose[:, 3:6],
                                                     cfg.physical_compliance_stiffness).unsqueeze(1)
-        mode = self.gating_mode(out.mode_logits, out.gating_mode, positions.shape[0], positions.device)
         physical = (mode == MODE_PHYSICAL).view(-1, 1, 1)
         return torch.cat([torch.where(physical, anchor.normalize(positions), out.actions[..., :3]),
                           out.actions[..., 3:]], dim=-1)
