@@ -71,6 +71,7 @@ class UR5HRCEnv(gym.Env):
         self.action_space = spaces.Box(ACTION_LOW, ACTION_HIGH, dtype=np.float32)
         self.task = ""  # the language instruction of the current episode (LeRobot reads `task`)
         self._last_front: np.ndarray | None = None
+        self._stages_reached = 0  # the task's stages reached so far this episode (the reward's numerator)
 
     # ------------------------------------------------------------------ API
     @property
@@ -86,6 +87,7 @@ class UR5HRCEnv(gym.Env):
         super().reset(seed=seed)
         self._task.reset(self.sim, self.np_random, self.profile)
         self.task = self._task.instruction
+        self._stages_reached = 0
         return self._observation(), self._info(intent_changed=False)
 
     def step(self, action):
@@ -98,8 +100,11 @@ class UR5HRCEnv(gym.Env):
         intent_changed = any(t_before < tc <= t_now for tc in self._task.human.intent_change_times)
         success = self._task.is_success(self.sim)
         terminated = success or self._task.is_failure(self.sim)
+        stages = self._task.stages
+        now = len(stages) if success else self._task.stages_done(self.sim)
+        self._stages_reached = max(self._stages_reached, now)
         info = self._info(intent_changed, success)
-        return self._observation(), float(success), terminated, False, info
+        return self._observation(), self._stages_reached / len(stages), terminated, False, info
 
     def render(self) -> np.ndarray:
         if self.render_cameras and self._last_front is not None:
@@ -148,6 +153,7 @@ class UR5HRCEnv(gym.Env):
         trace = sim.tick_trace.astype(np.float32)  # the step's controller ticks (NaN after reset)
         return {
             "is_success": bool(success),
+            "stages_reached": int(self._stages_reached),
             "mode": int(self._task.mode),
             "f_h": human.force.astype(np.float32),
             "f_r": sim.robot_force().astype(np.float32),

@@ -111,8 +111,12 @@ def stage_train(runner: Runner, size: RunSize, out: Path, root: Path, method: st
 
 
 def stage_eval(runner: Runner, size: RunSize, out: Path, checkpoint: Path, method: str, device: str) -> dict:
-    """{task: success %} of one trained method, from lerobot-eval's eval_info.json."""
-    success = {}
+    """{task: {"success": %, "progress": %}} of one trained method, from lerobot-eval's eval_info.json.
+
+    progress is the mean over episodes of the share of the task's stages reached: the env's reward is that
+    share, so lerobot-eval's avg_max_reward is it.
+    """
+    results = {}
     for task in TASKS:
         eval_dir = out / "eval" / slug(method) / task
         info_path = eval_dir / "eval_info.json"
@@ -126,18 +130,19 @@ def stage_eval(runner: Runner, size: RunSize, out: Path, checkpoint: Path, metho
                 f"--seed={size.eval_seed}", f"--output_dir={eval_dir}",
                 *([f"--env.episode_length={size.eval_episode_length}"] if size.eval_episode_length else []),
             ])
-        success[task] = json.loads(info_path.read_text())["overall"]["pc_success"]
-    return success
+        overall = json.loads(info_path.read_text())["overall"]
+        results[task] = {"success": overall["pc_success"], "progress": 100.0 * overall["avg_max_reward"]}
+    return results
 
 
 def stage_methods(runner: Runner, size: RunSize, out: Path, root: Path, split: dict,
                   device: str) -> tuple[dict, dict]:
-    """Train and evaluate every method of the run: ({method: checkpoint}, {method: {task: success %}})."""
-    checkpoints, success = {}, {}
+    """Train and evaluate every method of the run: ({method: checkpoint}, {method: stage_eval's results})."""
+    checkpoints, evaluations = {}, {}
     for method in tqdm(size.methods, desc="methods", unit="method", leave=False):
         checkpoints[method] = stage_train(runner, size, out, root, method, device, split["train_episodes"])
-        success[method] = stage_eval(runner, size, out, checkpoints[method], method, device)
-    return checkpoints, success
+        evaluations[method] = stage_eval(runner, size, out, checkpoints[method], method, device)
+    return checkpoints, evaluations
 
 
 def stage_intent(runner: Runner, size: RunSize, out: Path, root: Path, split: dict, checkpoint: Path,
@@ -225,7 +230,7 @@ def _held_out_section(intent: dict, columns: list[str]) -> str:
             + _table(rows, columns))
 
 
-def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, success: dict, intent: dict,
+def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, evaluations: dict, intent: dict,
                  phri: dict) -> Path:
     from .intent_eval import held_out_slice, ratio_to_best_baseline
     from .phri_eval import markdown_table, plot_phri
@@ -236,6 +241,12 @@ def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, success
     train_rows = parse_train_log(train_log) if train_log.is_file() else []
     if train_rows:
         plots.loss_curve(train_rows, report_dir / "train_loss.png")
+    from lerobot_env_ur5hrc.tasks import TASKS as TASK_RULES
+
+    success, progress = ({m: {t: r[key] for t, r in per_task.items()} for m, per_task in evaluations.items()}
+                         for key in ("success", "progress"))
+    stage_rows = [{"task": t.removesuffix("-v0"), "stages": " → ".join(TASK_RULES[t.removesuffix("-v0")].stages)}
+                  for t in TASKS]
     plots.success_bars(success, report_dir / "success.png")
     ex = intent["example"]
     plots.intent_around_change(
@@ -294,6 +305,14 @@ Every method trained with the same data, steps and batch size.
          ["method", *(t.removesuffix("-v0") for t in TASKS)])}
 
 ![success](success.png)
+
+Progress: the share of a task's stages an episode reached, mean over the episodes, in % (the env's reward is
+that share; lerobot-eval's `avg_max_reward`). It shows how far a policy gets where it does not succeed.
+
+{_table([{"method": m, **{t.removesuffix("-v0"): v for t, v in p.items()}} for m, p in progress.items()],
+         ["method", *(t.removesuffix("-v0") for t in TASKS)])}
+
+{_table(stage_rows, ["task", "stages"])}
 
 ## Intent estimation (the paper's Table II)
 
@@ -379,11 +398,12 @@ def main(argv: list[str] | None = None) -> int:
         try:
             root = stage("record", stage_record, runner, size, out)
             split = stage("split", stage_split, runner, size, out, root)
-            checkpoints, success = stage("train + eval", stage_methods, runner, size, out, root, split, args.device)
+            checkpoints, evaluations = stage("train + eval", stage_methods, runner, size, out, root, split,
+                                             args.device)
             checkpoint = checkpoints[INTENT_METHOD]
             intent = stage("intent", stage_intent, runner, size, out, root, split, checkpoint, args.device)
             phri = stage("pHRI", stage_phri, runner, size, out, checkpoint, args.device)
-            path = stage("write", write_report, args.report_dir, out, size, root, success, intent, phri)
+            path = stage("write", write_report, args.report_dir, out, size, root, evaluations, intent, phri)
         except StageFailed as err:
             print(f"idagc-report: {err}", file=sys.stderr)
             return 1

@@ -51,3 +51,32 @@ def test_make_expert_rejects_an_unknown_task(make_env):
     env.unwrapped.task_name = "Juggle"
     with pytest.raises(ValueError, match="GuidedPlace"):
         make_expert(env)
+
+
+@pytest.mark.parametrize("task", TASK_NAMES)
+def test_reward_counts_the_stages_an_expert_passes_in_order(task, make_env):
+    env = make_env(task)
+    stages = env.unwrapped.task_rules.stages
+    env.reset(seed=2)
+    expert = make_expert(env)
+    expert.reset()
+    obs, rewards, reached = env.unwrapped._observation(), [], []
+    for _ in range(env.spec.max_episode_steps):
+        obs, reward, terminated, truncated, info = env.step(expert(obs))
+        rewards.append(reward)
+        reached.append(info["stages_reached"])
+        if terminated or truncated:
+            break
+    assert info["is_success"] and rewards[-1] == 1.0
+    assert all(b >= a for a, b in zip(rewards, rewards[1:]))  # a stage once reached stays counted
+    assert set(range(1, len(stages) + 1)) <= set(reached), reached  # every stage seen on the way
+    assert rewards == [n / len(stages) for n in reached]
+
+
+@pytest.mark.parametrize("task", ["RemoteHandover", "GuidedPlace"])
+def test_a_robot_that_holds_still_reaches_no_stage(task, make_env, rollout):
+    env = make_env(task)
+    obs, _ = env.reset(seed=0)
+    still = np.concatenate([obs["agent_pos"][7:13], [0.0]]).astype(np.float32)  # start pose, gripper open
+    steps = rollout(env, seed=0, policy=lambda obs: still, max_steps=40)
+    assert [info["stages_reached"] for _, info in steps] == [0] * 40

@@ -43,10 +43,12 @@ def test_report_has_every_table_and_figure(smoke_report):
         assert heading in text, heading
     success_section = text.split("## Task success")[1].split("## Intent estimation")[0]
     success_rows = [line for line in success_section.splitlines() if line.startswith("| IDAGC |")]
-    assert len(success_rows) == 1
-    for row in success_rows:  # three task columns, each a parsable percentage
-        values = [float(v) for v in row.strip("|").split("|")[1:]]
+    assert len(success_rows) == 2  # success, then progress (share of the task's stages reached)
+    success, progress = ([float(v) for v in row.strip("|").split("|")[1:]] for row in success_rows)
+    for values in (success, progress):  # three task columns, each a parsable percentage
         assert len(values) == 3 and all(0.0 <= v <= 100.0 for v in values)
+    assert all(p >= s for s, p in zip(success, progress))  # a success reaches every stage
+    assert "| PHRIObstacle | past the obstacle → guided to the goal → at the goal |" in success_section
     intent_rows = [line for line in text.splitlines() if re.match(r"\| (IDAGC \(HIE\)|lstm) \| all \|", line)]
     assert len(intent_rows) == 2
     for row in intent_rows:

@@ -47,6 +47,8 @@ class Task:
 
     name: str
     max_episode_steps: int
+    # Milestones in order, the last one success: the env's reward is the fraction reached so far.
+    stages: tuple[str, ...]
 
     def __init__(self):
         self.mode = MODE_AUTONOMOUS
@@ -65,6 +67,10 @@ class Task:
 
     def is_failure(self, sim: UR5Sim) -> bool:
         return False
+
+    def stages_done(self, sim: UR5Sim) -> int:
+        """How many of `stages` before success hold now (the env keeps the episode's best)."""
+        raise NotImplementedError
 
     # ---- shared helpers ----
     def start_arm(self, sim: UR5Sim, rng: np.random.Generator, tcp: np.ndarray, human: ScriptedHuman) -> None:

@@ -26,6 +26,7 @@ HANDOFF_STEPS = 3  # env steps the object must stay at the hand before the human
 class GuidedPlace(Task):
     name = "GuidedPlace"
     max_episode_steps = 400
+    stages = ("holding the named object", "handed to the human", "guided above the right slot", "placed")
 
     def reset(self, sim: UR5Sim, rng: np.random.Generator, profile: HumanProfile) -> None:
         human = ScriptedHuman(profile, rng, HAND_REST + np.array([0.0, rng.uniform(-0.2, 0.2), 0.0]))
@@ -76,3 +77,8 @@ class GuidedPlace(Task):
         pos = sim.object_pos(self.target.name)
         slot = self.slots[self.right_slot]
         return np.linalg.norm(pos[:2] - slot[:2]) < SLOT_RADIUS and pos[2] < self.target.half_height + 0.01
+
+    def stages_done(self, sim: UR5Sim) -> int:
+        if self.phase != "bring":
+            return 2 if self.phase == "guide" else 3
+        return int(sim.held_object == self.target.name)

@@ -27,6 +27,7 @@ SUCCESS_RADIUS = 0.03
 class PHRIObstacle(Task):
     name = "PHRIObstacle"
     max_episode_steps = 200
+    stages = ("past the obstacle", "guided to the goal", "at the goal")
 
     def reset(self, sim: UR5Sim, rng: np.random.Generator, profile: HumanProfile) -> None:
         x, z = rng.uniform(0.45, 0.55), rng.uniform(0.14, 0.18)
@@ -97,3 +98,8 @@ class PHRIObstacle(Task):
 
     def is_failure(self, sim: UR5Sim) -> bool:
         return sim.contact_obstacle
+
+    def stages_done(self, sim: UR5Sim) -> int:
+        if self.released:
+            return 2
+        return int((sim.ee_pos - self.obstacle_centre) @ self.direction > 0 and not sim.contact_obstacle)

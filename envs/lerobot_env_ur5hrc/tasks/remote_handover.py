@@ -13,6 +13,7 @@ from ..sim import UR5Sim
 from .base import HAND_REST, MODE_REMOTE, Task
 
 NEW_PLACE_PROBABILITY = 0.25  # on top of the profile's disagreement
+REACHED_RADIUS = 0.04  # TCP to object centre: close enough to close the gripper on it
 
 
 def random_handover_place(rng: np.random.Generator) -> np.ndarray:
@@ -26,6 +27,7 @@ def random_start_tcp(rng: np.random.Generator) -> np.ndarray:
 class RemoteHandover(Task):
     name = "RemoteHandover"
     max_episode_steps = 250
+    stages = ("at the named object", "holding it", "handed over")
 
     def reset(self, sim: UR5Sim, rng: np.random.Generator, profile: HumanProfile) -> None:
         hand_start = HAND_REST + np.array([0.0, rng.uniform(-0.2, 0.2), 0.0])
@@ -55,3 +57,8 @@ class RemoteHandover(Task):
 
     def is_success(self, sim: UR5Sim) -> bool:
         return self.object_at_hand(sim, self.target)
+
+    def stages_done(self, sim: UR5Sim) -> int:
+        if sim.held_object == self.target.name:
+            return 2
+        return int(np.linalg.norm(sim.ee_pos - sim.object_pos(self.target.name)) < REACHED_RADIUS)
