@@ -122,20 +122,21 @@ class IDAGCConfig(PreTrainedConfig):
     obs_window: int = 50  # T_obs
     future_window: int = 100  # T_fut
 
-    # Intent-driven set-point: in physical interaction the position set-point of chunk step k is where the
-    # HIE predicts the human's hand k / control_rate_hz + this many seconds ahead, less the hand-to-EE offset
-    # (the experts' rule, with the predicted intent instead of the privileged one). None: the action head's.
-    # Acting only, and only with the HIE (use_intent=false switches it off).
-    # Off by default, like the two switches below: alone it gains little; with compliance and
-    # physical_newest_chunk it is the README's best measured acting in physical interaction.
-    intent_setpoint_lookahead_s: float | None = None
+    # Acting in physical interaction (inference only; the three switches below). The defaults are the best
+    # measured acting (README, pHRI table: theta 153 -> 65 deg against the plain temporal ensemble); a
+    # switch whose inputs the policy lacks stays off (`follows_intent`, `complies`).
+    # Intent-driven set-point: the position set-point of chunk step k is where the HIE predicts the human's
+    # hand k / control_rate_hz + this many seconds ahead, less the hand-to-EE offset (the experts' rule,
+    # with the predicted intent instead of the privileged one). None: the action head's. Needs the HIE and
+    # x, y, z state anchors.
+    intent_setpoint_lookahead_s: float | None = 0.1
     control_rate_hz: float = 10.0  # policy steps per second (dataset fps): the spacing of chunk steps
-    # Compliance in physical interaction (acting only): the x, y, z set-points move by the human's push
-    # (F/T, base frame) over this stiffness in N/m, so the human can always override the policy. None: off.
-    physical_compliance_stiffness: float | None = None
-    # Acting only: in physical interaction act on the newest chunk, elsewhere on the temporal ensemble,
-    # which averages set-points predicted up to a chunk ago and so lags the human's push.
-    physical_newest_chunk: bool = False
+    # Compliance: the x, y, z set-points move by the human's push (F/T, base frame) over this stiffness in
+    # N/m, so the human can always override the policy. None: off. Needs the force window and pose anchors.
+    physical_compliance_stiffness: float | None = 500.0
+    # Act on the newest chunk, not the temporal ensemble, which averages set-points predicted up to a
+    # chunk ago and so lags the human's push. Elsewhere the ensemble acts.
+    physical_newest_chunk: bool = True
 
     # Loss: alpha * KL + beta * recon + gamma * BC + mode_weight * CE.
     alpha: float = 1.0
@@ -236,39 +237,35 @@ class IDAGCConfig(PreTrainedConfig):
 
     def _validate_intent_setpoint(self) -> None:
         lookahead = self.intent_setpoint_lookahead_s
-        if lookahead is None or not self.use_intent:
-            return
-        fix = "or pass --policy.intent_setpoint_lookahead_s=null"
-        if len(self.action_anchor_state_indices) < 3:
-            raise ValueError("The intent-driven set-point needs the EE position in the state: "
-                             f"action_anchor_state_indices must anchor x, y, z, {fix}.")
         horizon = self.future_window / self.intent_rate_hz
-        if not 0 <= lookahead < horizon:
+        if lookahead is not None and not 0 <= lookahead < horizon:
             raise ValueError(f"intent_setpoint_lookahead_s must lie in [0, {horizon}) s (the HIE's horizon), "
-                             f"got {lookahead}, {fix}.")
+                             f"got {lookahead}, or pass --policy.intent_setpoint_lookahead_s=null.")
 
     def _validate_compliance(self) -> None:
         stiffness = self.physical_compliance_stiffness
-        if stiffness is None:
-            return
-        fix = "or pass --policy.physical_compliance_stiffness=null"
-        if stiffness <= 0:
-            raise ValueError(f"physical_compliance_stiffness must be positive (N/m), got {stiffness}, {fix}.")
-        if not self.use_force:
-            raise ValueError(f"Compliance reads the F/T window (use_force=true), {fix}.")
-        if len(self.action_anchor_state_indices) < 6:
-            raise ValueError("Compliance needs the EE position and orientation in the state (the F/T sensor frame): "
-                             f"action_anchor_state_indices must anchor x, y, z, rx, ry, rz, {fix}.")
+        if stiffness is not None and stiffness <= 0:
+            raise ValueError(f"physical_compliance_stiffness must be positive (N/m), got {stiffness}, "
+                             "or pass --policy.physical_compliance_stiffness=null.")
 
     @property
     def shapes_physical_setpoints(self) -> bool:
         """Whether acting in physical interaction changes the action head's x, y, z set-points."""
-        return self.follows_intent or self.physical_compliance_stiffness is not None
+        return self.follows_intent or self.complies
 
     @property
     def follows_intent(self) -> bool:
-        """Whether acting in physical interaction takes its x, y, z set-points from the HIE."""
-        return self.use_intent and self.intent_setpoint_lookahead_s is not None
+        """Whether acting in physical interaction takes its x, y, z set-points from the HIE (which needs
+        the HIE and the EE position among the action anchors)."""
+        return (self.use_intent and self.intent_setpoint_lookahead_s is not None
+                and len(self.action_anchor_state_indices) >= 3)
+
+    @property
+    def complies(self) -> bool:
+        """Whether acting in physical interaction moves the set-points by the human's push (which needs the
+        F/T window and the EE pose, the sensor's frame, among the action anchors)."""
+        return (self.use_force and self.physical_compliance_stiffness is not None
+                and len(self.action_anchor_state_indices) >= 6)
 
     @property
     def intent_track_key(self) -> str:

@@ -172,7 +172,7 @@ class IDAGCNetwork(nn.Module):
             steps = ((times + cfg.intent_setpoint_lookahead_s) * cfg.intent_rate_hz).round().long() - 1
             offset = out.intent_anchor[:, :3] - pose[:, :3]
             positions = future[:, steps.clamp(0, future.shape[1] - 1), :3] - offset.unsqueeze(1)
-        if cfg.physical_compliance_stiffness is not None:
+        if cfg.complies:
             positions = positions + self.compliance(batch[cfg.force_key], pose[:, 3:6],
                                                     cfg.physical_compliance_stiffness).unsqueeze(1)
         physical = (mode == MODE_PHYSICAL).view(-1, 1, 1)

@@ -26,7 +26,7 @@ from tqdm.auto import tqdm
 from . import plots
 from .intent_data import episode_profiles, read_manifest, split_episodes
 from .runner import Runner, StageFailed
-from .sizes import SIZES, TASKS, RunSize, slug
+from .sizes import PAPER_ACTING_FLAGS, PAPER_ACTING_ROW, SIZES, TASKS, RunSize, slug
 from .train_log import parse_train_log
 
 REPO_ID = "local/ur5hrc_report"
@@ -79,7 +79,7 @@ def _drop_results_of(out: Path, method: str) -> None:
     """Remove a method's run dir and everything computed from its checkpoint, so none of it outlives a retraining."""
     stale = [out / "train" / slug(method), out / "eval" / slug(method)]
     if method == INTENT_METHOD:
-        stale += [out / "intent.json", out / "phri.json"]
+        stale += [out / "eval" / slug(PAPER_ACTING_ROW), out / "intent.json", out / "phri.json"]
     for path in stale:
         if path.is_dir():
             shutil.rmtree(path)
@@ -106,15 +106,16 @@ def stage_train(runner: Runner, size: RunSize, out: Path, root: Path, method: st
         f"--batch_size={size.batch_size}", "--num_workers=0" if device == "cpu" else "--num_workers=4",
         f"--save_freq={size.train_steps}", f"--log_freq={max(1, size.train_steps // 30)}",
         "--policy.push_to_hub=false", f"--policy.device={device}", "--wandb.enable=false", "--seed=1000",
-    ])
+    ], threads=size.train_threads if device == "cpu" else None)
     return checkpoint
 
 
-def stage_eval(runner: Runner, size: RunSize, out: Path, checkpoint: Path, method: str, device: str) -> dict:
+def stage_eval(runner: Runner, size: RunSize, out: Path, checkpoint: Path, method: str, device: str,
+               policy_flags: tuple[str, ...] = ()) -> dict:
     """{task: {"success": %, "progress": %}} of one trained method, from lerobot-eval's eval_info.json.
 
     progress is the mean over episodes of the share of the task's stages reached: the env's reward is that
-    share, so lerobot-eval's avg_max_reward is it.
+    share, so lerobot-eval's avg_max_reward is it. `policy_flags` override the checkpoint's config.
     """
     results = {}
     for task in TASKS:
@@ -127,7 +128,7 @@ def stage_eval(runner: Runner, size: RunSize, out: Path, checkpoint: Path, metho
                 "lerobot-eval", f"--policy.path={checkpoint}", "--env.type=ur5_hrc", f"--env.task={task}",
                 f"--env.image_size={size.image_size}", f"--eval.n_episodes={size.eval_episodes}",
                 f"--eval.batch_size={size.eval_batch_size}", "--eval.use_async_envs=false", f"--policy.device={device}",
-                f"--seed={size.eval_seed}", f"--output_dir={eval_dir}",
+                f"--seed={size.eval_seed}", f"--output_dir={eval_dir}", *policy_flags,
                 *([f"--env.episode_length={size.eval_episode_length}"] if size.eval_episode_length else []),
             ])
         overall = json.loads(info_path.read_text())["overall"]
@@ -142,6 +143,9 @@ def stage_methods(runner: Runner, size: RunSize, out: Path, root: Path, split: d
     for method in tqdm(size.methods, desc="methods", unit="method", leave=False):
         checkpoints[method] = stage_train(runner, size, out, root, method, device, split["train_episodes"])
         evaluations[method] = stage_eval(runner, size, out, checkpoints[method], method, device)
+        if method == INTENT_METHOD and size.eval_paper_acting:
+            evaluations[PAPER_ACTING_ROW] = stage_eval(runner, size, out, checkpoints[method], PAPER_ACTING_ROW,
+                                                       device, PAPER_ACTING_FLAGS)
     return checkpoints, evaluations
 
 
@@ -299,7 +303,9 @@ Last logged: {", ".join(f"{k} {v:.4g}" for k, v in last_loss.items() if k != "st
 
 ## Task success (`lerobot-eval`, {size.eval_episodes} episodes per task, seeds from {size.eval_seed}, in %)
 
-Every method trained with the same data, steps and batch size.
+Every method trained with the same data, steps and batch size. "{PAPER_ACTING_ROW}" is IDAGC's checkpoint
+acting in physical interaction as the paper does, on the temporal ensemble of the action head's set-points
+(`{" ".join(PAPER_ACTING_FLAGS)}`).
 
 {_table([{"method": m, **{t.removesuffix("-v0"): v for t, v in s.items()}} for m, s in success.items()],
          ["method", *(t.removesuffix("-v0") for t in TASKS)])}
@@ -345,11 +351,11 @@ Held-out human profile:
 Closed loop on PHRIObstacle-v0, seeds {phri["seeds"][0]}..{phri["seeds"][-1]} per profile (never recorded).
 theta, I_ASST and mu over the physical-interaction phase at 100 Hz, W (signed: negative when the robot drags
 the human) over the whole episode; "expert (privileged)" reads the human's hidden intent and is a reference.
-"IDAGC + ..." rows act with the same checkpoint and inference-only switches on: x, y, z set-points from the
-HIE's predicted hand trajectory (`--policy.intent_setpoint_lookahead_s`), or moved by the human's push over the
-admittance baseline's stiffness (`--policy.physical_compliance_stiffness`), and "newest chunk" acts on the
-newest prediction instead of the temporal ensemble in physical interaction (`--policy.physical_newest_chunk=true`);
-the combined row's lookahead and stiffness were chosen on seeds from 200000, which this table never uses.
+IDAGC acts in physical interaction with three inference-only switches: x, y, z set-points from the HIE's
+predicted hand trajectory (`--policy.intent_setpoint_lookahead_s`), moved by the human's push over a stiffness
+(`--policy.physical_compliance_stiffness`), and the newest chunk instead of the temporal ensemble
+(`--policy.physical_newest_chunk`). The "IDAGC without ..." rows are the same checkpoint with one switch off,
+"paper acting" with all three off; the defaults were chosen on seeds from 200000, which this table never uses.
 Goals: IDAGC theta < 60 deg, mu > 0.8, W <= 0.5x full-time admittance.
 
 {markdown_table([r for r in phri["rows"] if r["profile"] == "all"])}

@@ -159,41 +159,32 @@ def _check_inputs(seeds, profiles) -> tuple[list[int], list[str]]:
     return seeds, profiles
 
 
-INTENT_SETPOINT_LOOKAHEAD_S = 0.15  # the experts' lookahead on the human's latent path
-
-
-# The switches together: chosen on seeds 200000..200003 x 5 profiles (never the report's) among lookahead
-# {0.05, 0.1, 0.15, 0.3} s x stiffness {150, 300, 500, 800} N/m, with the CPU-sized checkpoint acting on the
-# newest chunk throughout.
-COMBINED_LOOKAHEAD_S, COMBINED_STIFFNESS = 0.1, 500.0
+PAPER_ACTING = {"intent_setpoint_lookahead_s": None, "physical_compliance_stiffness": None,
+                "physical_newest_chunk": False}
 
 
 def _acting_variants(runner, checkpoint, device: str, env_options: dict) -> dict:
-    """The same IDAGC checkpoint with inference-only switches of physical interaction turned on (when the
-    checkpoint has them off): what the HIE's predicted trajectory, compliance and acting on the newest chunk
-    instead of the ensemble add, side by side."""
+    """The same IDAGC checkpoint with its acting switches of physical interaction turned off one at a time,
+    and all at once (the temporal ensemble of the action head's set-points, as in the paper): what each
+    switch adds, side by side. The defaults (0.1 s, 500 N/m, newest chunk) were chosen on seeds 200000..
+    200003 x 5 profiles (never the report's) among lookahead {0.05, 0.1, 0.15, 0.3} s x stiffness
+    {150, 300, 500, 800} N/m."""
     from .policy_runner import PolicyRunner
 
     config = runner.config
     if config.type != "idagc":
         return {}
     variants = {}
-    if config.use_intent and config.intent_setpoint_lookahead_s is None:
-        variants[f"IDAGC + intent set-point ({INTENT_SETPOINT_LOOKAHEAD_S} s)"] = {
-            "intent_setpoint_lookahead_s": INTENT_SETPOINT_LOOKAHEAD_S}
-    if config.use_force and config.physical_compliance_stiffness is None:
-        # The admittance baseline's stiffness, so the rows differ from it only by the learned motion.
-        compliance = {"physical_compliance_stiffness": baselines.ADMITTANCE_STIFFNESS}
-        variants[f"IDAGC + compliance ({baselines.ADMITTANCE_STIFFNESS:.0f} N/m)"] = compliance
-        if config.temporal_ensemble_coeff is not None:
-            # Ensembling averages set-points predicted up to a chunk ago: smooth, but late to the human's push.
-            variants[f"IDAGC + compliance ({baselines.ADMITTANCE_STIFFNESS:.0f} N/m), newest chunk"] = {
-                **compliance, "physical_newest_chunk": True}
-            if config.use_intent and config.intent_setpoint_lookahead_s is None:
-                variants[f"IDAGC + intent set-point ({COMBINED_LOOKAHEAD_S} s) + compliance "
-                         f"({COMBINED_STIFFNESS:.0f} N/m), newest chunk"] = {
-                    "intent_setpoint_lookahead_s": COMBINED_LOOKAHEAD_S,
-                    "physical_compliance_stiffness": COMBINED_STIFFNESS, "physical_newest_chunk": True}
+    if config.follows_intent:
+        variants[f"IDAGC without intent set-point ({config.intent_setpoint_lookahead_s} s)"] = {
+            "intent_setpoint_lookahead_s": None}
+    if config.complies:
+        variants[f"IDAGC without compliance ({config.physical_compliance_stiffness:.0f} N/m)"] = {
+            "physical_compliance_stiffness": None}
+    if config.physical_newest_chunk and config.temporal_ensemble_coeff is not None:
+        variants["IDAGC without newest chunk (ensemble)"] = {"physical_newest_chunk": False}
+    if variants:
+        variants["IDAGC, paper acting (ensemble, action head's set-points)"] = PAPER_ACTING
     return {name: (PolicyController(PolicyRunner(checkpoint, device, overrides)), env_options)
             for name, overrides in variants.items()}
 

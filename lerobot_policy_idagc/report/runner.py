@@ -27,16 +27,22 @@ class Runner:
         self.ledger = out / "commands.json"
         self.commands = json.loads(self.ledger.read_text()) if self.ledger.is_file() else []
 
-    def run(self, name: str, args: list[str]) -> None:
-        """Run `args` (first item a console script of this venv), output to OUT/logs/<name>.log."""
+    def run(self, name: str, args: list[str], threads: int | None = None) -> None:
+        """Run `args` (first item a console script of this venv), output to OUT/logs/<name>.log.
+
+        `threads` sets OMP_NUM_THREADS for this command (and the ledger says so); None keeps the caller's or 1.
+        """
         args = [str(BIN / args[0]) if (BIN / args[0]).exists() else args[0], *args[1:]]
         log = self.logs / f"{name}.log"
         env = {**os.environ, "OMP_NUM_THREADS": os.environ.get("OMP_NUM_THREADS", "1"),
                "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl"), "HF_HUB_OFFLINE": os.environ.get("HF_HUB_OFFLINE", "1")}
+        prefix = ""
+        if threads is not None:
+            env["OMP_NUM_THREADS"], prefix = str(threads), f"OMP_NUM_THREADS={threads} "
         start = time.time()
         with open(log, "w") as f:
             rc = subprocess.run(args, stdout=f, stderr=subprocess.STDOUT, env=env).returncode
-        self._record({"stage": name, "command": shlex.join(args), "log": str(log.relative_to(self.out)),
+        self._record({"stage": name, "command": prefix + shlex.join(args), "log": str(log.relative_to(self.out)),
                       "exit_code": rc, "seconds": round(time.time() - start, 1)})
         if rc != 0:
             tail = "".join(log.read_text(errors="replace").splitlines(keepends=True)[-25:])

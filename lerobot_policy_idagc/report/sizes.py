@@ -1,5 +1,6 @@
 """What `idagc-report` trains and how big: one CPU-sized quick run, one GPU-sized full run, same commands."""
 
+import re
 from dataclasses import dataclass, field
 
 TASKS = ("PHRIObstacle-v0", "RemoteHandover-v0", "GuidedPlace-v0")
@@ -16,8 +17,15 @@ METHODS = {
 }
 
 
+# IDAGC's checkpoint evaluated again with its acting switches of physical interaction off (the paper's
+# temporal ensemble of the action head's set-points): what the defaults do to success.
+PAPER_ACTING_ROW = "IDAGC, paper acting"
+PAPER_ACTING_FLAGS = ("--policy.intent_setpoint_lookahead_s=null", "--policy.physical_compliance_stiffness=null",
+                      "--policy.physical_newest_chunk=false")
+
+
 def slug(method: str) -> str:
-    return method.lower().replace(" ", "_")
+    return re.sub(r"[^a-z0-9]+", "_", method.lower()).strip("_")
 
 
 @dataclass(frozen=True)
@@ -37,6 +45,10 @@ class RunSize:
     overrides: dict = field(default_factory=dict)
     intent_epochs: int = 30
     eval_episode_length: int | None = None  # None: each task's own limit
+    # torch threads of lerobot-train on CPU (None: the caller's OMP_NUM_THREADS, else 1). Tiny models train
+    # fastest on one; the CPU-sized IDAGC updated in 0.30 s on 2 threads vs 0.48 s on 1 (batch 24, idle 2 cores).
+    train_threads: int | None = None
+    eval_paper_acting: bool = True  # also evaluate PAPER_ACTING_ROW (three more lerobot-eval runs)
     phri_seeds_per_profile: int = 10  # closed-loop PHRIObstacle episodes per human profile and method
     phri_profiles: tuple[str, ...] = ("nominal", "hesitant", "aggressive", "oscillatory", "conflicting")
     record_seed: int = 0
@@ -88,7 +100,7 @@ CPU = RunSize(
     methods=("IDAGC", "ACT"),
     episodes_per_task=20,
     image_size=64,
-    train_steps=1200,
+    train_steps=2400,
     batch_size=24,
     eval_episodes=50,
     video=False,
@@ -102,6 +114,7 @@ CPU = RunSize(
     },
     intent_epochs=30,
     phri_seeds_per_profile=4,
+    train_threads=2,
 )
 
 FULL = RunSize(

@@ -173,16 +173,20 @@ def test_action_anchor_outside_the_state_is_an_error_naming_the_fix(synthetic_da
         build_tiny_policy(synthetic_dataset_root, action_anchor_state_indices=[7, 8, 13])
     with pytest.raises(ValueError, match="use_state"):
         build_tiny_policy(synthetic_dataset_root, use_state=False)
-    with pytest.raises(ValueError, match="intent_setpoint_lookahead_s=null"):
-        build_tiny_policy(synthetic_dataset_root, use_state=False, action_anchor_state_indices=[],
-                          intent_setpoint_lookahead_s=0.15)
+    with pytest.raises(ValueError, match=r"\[0, 1.0\) s.*intent_setpoint_lookahead_s=null"):
+        build_tiny_policy(synthetic_dataset_root, intent_setpoint_lookahead_s=1.5)
+    with pytest.raises(ValueError, match="positive.*physical_compliance_stiffness=null"):
+        build_tiny_policy(synthetic_dataset_root, physical_compliance_stiffness=0.0)
     policy, *_ = build_tiny_policy(synthetic_dataset_root, use_state=False, action_anchor_state_indices=[])
     assert policy.network.action_anchor is None
+    # The default acting switches need the pose anchors: without them they stay off.
+    assert not policy.config.follows_intent and not policy.config.complies
 
 
 def test_physical_interaction_set_points_follow_the_predicted_hand(synthetic_dataset_root, build_tiny_policy,
                                                                    load_training_batch):
-    policy, pre, post, _ = build_tiny_policy(synthetic_dataset_root, intent_setpoint_lookahead_s=0.15)
+    policy, pre, post, _ = build_tiny_policy(synthetic_dataset_root, intent_setpoint_lookahead_s=0.15,
+                                             physical_compliance_stiffness=None)
     raw, _ = load_training_batch(synthetic_dataset_root, policy.config)
     obs = _observation(raw, 3)
     with torch.no_grad():
@@ -241,7 +245,8 @@ def test_per_sample_loss_for_lerobot_sample_weighting(synthetic_dataset_root, bu
 
 def test_compliance_moves_physical_set_points_by_the_push(synthetic_dataset_root, build_tiny_policy,
                                                           load_training_batch):
-    policy, pre, post, _ = build_tiny_policy(synthetic_dataset_root, physical_compliance_stiffness=100.0)
+    policy, pre, post, _ = build_tiny_policy(synthetic_dataset_root, physical_compliance_stiffness=100.0,
+                                             intent_setpoint_lookahead_s=None)
     raw, _ = load_training_batch(synthetic_dataset_root, policy.config)
     batch = pre(_observation(raw, 3))
     with torch.no_grad():
@@ -253,8 +258,8 @@ def test_compliance_moves_physical_set_points_by_the_push(synthetic_dataset_root
     chunk = post(policy.predict_action_chunk(batch))
     torch.testing.assert_close(chunk[..., :3], head[..., :3] + offset.unsqueeze(1), atol=1e-5, rtol=0)
     torch.testing.assert_close(chunk[..., 3:], head[..., 3:])
-    with pytest.raises(ValueError, match="physical_compliance_stiffness=null"):
-        build_tiny_policy(synthetic_dataset_root, physical_compliance_stiffness=100.0, use_force=False)
+    no_force, *_ = build_tiny_policy(synthetic_dataset_root, physical_compliance_stiffness=100.0, use_force=False)
+    assert no_force.config.shapes_physical_setpoints and not no_force.config.complies  # the HIE set-point only
 
 
 def test_compliance_switched_on_at_acting_time_reads_the_force_in_newtons(synthetic_dataset_root, build_tiny_policy,
@@ -262,7 +267,7 @@ def test_compliance_switched_on_at_acting_time_reads_the_force_in_newtons(synthe
     """A checkpoint trained without the switch carries the force statistics the switch needs."""
     import dataclasses
 
-    policy, *_, meta = build_tiny_policy(synthetic_dataset_root)
+    policy, *_, meta = build_tiny_policy(synthetic_dataset_root, physical_compliance_stiffness=None)
     policy.save_pretrained(tmp_path)
     config = dataclasses.replace(policy.config, physical_compliance_stiffness=300.0)
     loaded = IDAGCPolicy.from_pretrained(tmp_path, config=config)

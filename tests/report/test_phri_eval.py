@@ -148,10 +148,9 @@ def test_closed_loop_comparison_of_all_three_methods_gives_finite_metrics(compar
     json.dumps(comparison, allow_nan=False)  # standard JSON, no NaN
     assert comparison["seeds"] == [100_001] and "--max-steps 25" in comparison["command"]
     rows = {(r["method"], r["profile"]): r for r in comparison["rows"]}
-    methods = ["IDAGC", "IDAGC + intent set-point (0.15 s)", "IDAGC + compliance (300 N/m)",
-               "IDAGC + compliance (300 N/m), newest chunk", "IDAGC + intent set-point (0.1 s) + compliance (500 N/m), newest chunk",
-               "full-time admittance", "role switching",
-               "expert (privileged)"]
+    methods = ["IDAGC", "IDAGC without intent set-point (0.1 s)", "IDAGC without compliance (500 N/m)",
+               "IDAGC without newest chunk (ensemble)", "IDAGC, paper acting (ensemble, action head's set-points)",
+               "full-time admittance", "role switching", "expert (privileged)"]
     assert set(rows) == {(m, p) for m in methods for p in ("hesitant", "all")}
     for method in methods:
         row = rows[(method, "hesitant")]

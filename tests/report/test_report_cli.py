@@ -48,6 +48,8 @@ def test_report_has_every_table_and_figure(smoke_report):
     for values in (success, progress):  # three task columns, each a parsable percentage
         assert len(values) == 3 and all(0.0 <= v <= 100.0 for v in values)
     assert all(p >= s for s, p in zip(success, progress))  # a success reaches every stage
+    paper_rows = [line for line in success_section.splitlines() if line.startswith("| IDAGC, paper acting |")]
+    assert len(paper_rows) == 2
     assert "| PHRIObstacle | past the obstacle → guided to the goal → at the goal |" in success_section
     intent_rows = [line for line in text.splitlines() if re.match(r"\| (IDAGC \(HIE\)|lstm) \| all \|", line)]
     assert len(intent_rows) == 2
@@ -64,6 +66,8 @@ def test_every_number_traces_to_a_logged_command(smoke_report):
     stages = {c["stage"] for c in commands}
     assert {"record", "split", "train_idagc", "intent", "phri"} <= stages
     assert {f"eval_idagc_{t}" for t in ("PHRIObstacle-v0", "RemoteHandover-v0", "GuidedPlace-v0")} <= stages
+    paper = [c["command"] for c in commands if c["stage"].startswith("eval_idagc_paper_acting_")]
+    assert len(paper) == 3 and all("--policy.physical_newest_chunk=false" in c for c in paper)
     assert all(c["exit_code"] == 0 for c in commands)
     for c in commands:
         if "log" in c:

@@ -18,3 +18,11 @@ def test_a_stage_run_again_replaces_its_ledger_entry(tmp_path):
     with pytest.raises(StageFailed, match="exit 3"):
         runner.run("probe", ["python", "-c", "raise SystemExit(3)"])
     assert json.loads((tmp_path / "commands.json").read_text())[-1]["exit_code"] == 3
+
+
+def test_threads_reach_the_command_and_the_ledger(tmp_path):
+    runner = Runner(tmp_path)
+    read = ["python", "-c", "import os; print(os.environ['OMP_NUM_THREADS'])"]
+    runner.run("threads", read, threads=3)
+    entry = json.loads((tmp_path / "commands.json").read_text())[-1]
+    assert entry["command"].startswith("OMP_NUM_THREADS=3 ") and (tmp_path / entry["log"]).read_text() == "3\n"

@@ -23,7 +23,7 @@ class RecordingRunner(Runner):
         super().__init__(out)
         self.calls = []
 
-    def run(self, name, args):
+    def run(self, name, args, threads=None):
         self.calls.append((name, args))
 
 
