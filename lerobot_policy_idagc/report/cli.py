@@ -236,6 +236,8 @@ def _held_out_section(intent: dict, columns: list[str]) -> str:
 
 def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, evaluations: dict, intent: dict,
                  phri: dict) -> Path:
+    from lerobot_env_ur5hrc.tasks import TASKS as TASK_RULES
+
     from .intent_eval import held_out_slice, ratio_to_best_baseline
     from .phri_eval import markdown_table, plot_phri
 
@@ -245,8 +247,6 @@ def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, evaluat
     train_rows = parse_train_log(train_log) if train_log.is_file() else []
     if train_rows:
         plots.loss_curve(train_rows, report_dir / "train_loss.png")
-    from lerobot_env_ur5hrc.tasks import TASKS as TASK_RULES
-
     success, progress = ({m: {t: r[key] for t, r in per_task.items()} for m, per_task in evaluations.items()}
                          for key in ("success", "progress"))
     stage_rows = [{"task": t.removesuffix("-v0"), "stages": " → ".join(TASK_RULES[t.removesuffix("-v0")].stages)}
