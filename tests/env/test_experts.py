@@ -57,10 +57,10 @@ def test_make_expert_rejects_an_unknown_task(make_env):
 def test_reward_counts_the_stages_an_expert_passes_in_order(task, make_env):
     env = make_env(task)
     stages = env.unwrapped.task_rules.stages
-    env.reset(seed=2)
+    obs, _ = env.reset(seed=2)
     expert = make_expert(env)
     expert.reset()
-    obs, rewards, reached = env.unwrapped._observation(), [], []
+    rewards, reached = [], []
     for _ in range(env.spec.max_episode_steps):
         obs, reward, terminated, truncated, info = env.step(expert(obs))
         rewards.append(reward)
