@@ -39,6 +39,7 @@ from lerobot_env_ur5hrc.metrics import assistance_level, human_work, interaction
 from lerobot_env_ur5hrc.tasks.base import MODE_PHYSICAL
 
 from . import phri_controllers as baselines
+from .sizes import PAPER_ACTING
 
 GYM_ID = "lerobot_env_ur5hrc/PHRIObstacle-v0"
 HELD_OUT_SEED_START = 100_000  # the recorder's seeds stay below this
@@ -157,10 +158,6 @@ def _check_inputs(seeds, profiles) -> tuple[list[int], list[str]]:
     for profile in profiles:
         get_profile(profile)  # raises with the list of valid profiles
     return seeds, profiles
-
-
-PAPER_ACTING = {"intent_setpoint_lookahead_s": None, "physical_compliance_stiffness": None,
-                "physical_newest_chunk": False}
 
 
 def _acting_variants(runner, checkpoint, device: str, env_options: dict) -> dict:

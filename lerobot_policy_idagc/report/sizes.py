@@ -20,8 +20,17 @@ METHODS = {
 # IDAGC's checkpoint evaluated again with its acting switches of physical interaction off (the paper's
 # temporal ensemble of the action head's set-points): what the defaults do to success.
 PAPER_ACTING_ROW = "IDAGC, paper acting"
-PAPER_ACTING_FLAGS = ("--policy.intent_setpoint_lookahead_s=null", "--policy.physical_compliance_stiffness=null",
-                      "--policy.physical_newest_chunk=false")
+PAPER_ACTING = {"intent_setpoint_lookahead_s": None, "physical_compliance_stiffness": None,
+                "physical_newest_chunk": False}
+
+
+def policy_flags(overrides: dict) -> list[str]:
+    """{field: value} as lerobot-train / lerobot-eval flags (bools lower-case, None as null)."""
+    return [f"--policy.{k}={'null' if v is None else str(v).lower() if isinstance(v, bool) else v}"
+            for k, v in overrides.items()]
+
+
+PAPER_ACTING_FLAGS = tuple(policy_flags(PAPER_ACTING))
 
 
 def slug(method: str) -> str:
@@ -66,9 +75,7 @@ class RunSize:
     def train_flags(self, method: str) -> list[str]:
         flags = METHODS[method]
         policy_type = flags[0].split("=", 1)[1]
-        extra = [f"--policy.{k}={str(v).lower() if isinstance(v, bool) else v}"
-                 for k, v in self.overrides.get(policy_type, {}).items()]
-        return [*flags, *extra]
+        return [*flags, *policy_flags(self.overrides.get(policy_type, {}))]
 
 
 QUICK = RunSize(
