@@ -279,7 +279,8 @@ def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, evaluat
 
     text = f"""# IDAGC report ({size.name} run)
 
-Written by `idagc-report --size {size.name}` on {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}.
+Written by `idagc-report --size {size.name}` on {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())};
+methods: {", ".join(size.methods)}.
 Outputs and logs: `{out}`. Every number below comes from the commands listed at the end.
 
 ## Dataset
@@ -305,7 +306,8 @@ Last logged: {", ".join(f"{k} {v:.4g}" for k, v in last_loss.items() if k != "st
 
 Every method trained with the same data, steps and batch size. "{PAPER_ACTING_ROW}" is IDAGC's checkpoint
 acting in physical interaction as the paper does, on the temporal ensemble of the action head's set-points
-(`{" ".join(PAPER_ACTING_FLAGS)}`).
+(`{" ".join(PAPER_ACTING_FLAGS)}`). The ablations, where run, train IDAGC with one part removed: "no HIE"
+`--policy.use_intent=false`, "no force" `--policy.use_force=false`, "no FiLM" `--policy.use_film=false` (BAKU-like).
 
 {_table([{"method": m, **{t.removesuffix("-v0"): v for t, v in s.items()}} for m, s in success.items()],
          ["method", *(t.removesuffix("-v0") for t in TASKS)])}
@@ -382,13 +384,15 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--out", type=Path, default=None, help="work directory (default: outputs/report-<size>)")
     parser.add_argument("--report-dir", type=Path, default=Path("report"), help="where index.md and PNGs go")
     parser.add_argument("--device", default="cpu", help="torch device for training and evaluation")
+    parser.add_argument("--ablations", action="store_true",
+                        help="also train and evaluate IDAGC without HIE, force or FiLM (--size full always does)")
     parser.add_argument("--fresh", action="store_true", help="delete the work directory first")
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    size = SIZES[args.size]
+    size = SIZES[args.size].with_ablations() if args.ablations else SIZES[args.size]
     out = args.out or Path("outputs") / f"report-{size.name}"
     if args.fresh and out.exists():
         shutil.rmtree(out)

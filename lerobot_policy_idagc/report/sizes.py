@@ -1,7 +1,7 @@
 """What `idagc-report` trains and how big: one CPU-sized quick run, one GPU-sized full run, same commands."""
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 TASKS = ("PHRIObstacle-v0", "RemoteHandover-v0", "GuidedPlace-v0")
 
@@ -15,6 +15,9 @@ METHODS = {
     "ACT": ["--policy.type=act", "--policy.pretrained_backbone_weights=null", "--policy.chunk_size=10",
             "--policy.n_action_steps=1", "--policy.temporal_ensemble_coeff=0.01"],
 }
+
+
+ABLATIONS = ("IDAGC no HIE", "IDAGC no force", "IDAGC no FiLM")
 
 
 # IDAGC's checkpoint evaluated again with its acting switches of physical interaction off (the paper's
@@ -71,6 +74,10 @@ class RunSize:
         if self.eval_episodes % self.eval_batch_size:
             raise ValueError(f"size {self.name!r}: eval_batch_size {self.eval_batch_size} must divide "
                              f"eval_episodes {self.eval_episodes} (lerobot-eval drops the remainder)")
+
+    def with_ablations(self) -> "RunSize":
+        """This size with the ablation rows of Table I added after its methods (idagc-report --ablations)."""
+        return replace(self, methods=(*self.methods, *(m for m in ABLATIONS if m not in self.methods)))
 
     def train_flags(self, method: str) -> list[str]:
         flags = METHODS[method]
