@@ -27,7 +27,7 @@ from tqdm.auto import tqdm
 from . import plots
 from .intent_data import episode_profiles, read_manifest, split_episodes
 from .runner import Runner, StageFailed
-from .sizes import PAPER_ACTING_FLAGS, PAPER_ACTING_ROW, SIZES, TASKS, RunSize, slug
+from .sizes import ABLATIONS, METHODS, PAPER_ACTING_FLAGS, PAPER_ACTING_ROW, SIZES, TASKS, RunSize, slug
 from .train_log import parse_train_log
 
 REPO_ID = "local/ur5hrc_report"
@@ -307,8 +307,8 @@ Last logged: {", ".join(f"{k} {v:.4g}" for k, v in last_loss.items() if k != "st
 
 Every method trained with the same data, steps and batch size. "{PAPER_ACTING_ROW}" is IDAGC's checkpoint
 acting in physical interaction as the paper does, on the temporal ensemble of the action head's set-points
-(`{" ".join(PAPER_ACTING_FLAGS)}`). The ablations, where run, train IDAGC with one part removed: "no HIE"
-`--policy.use_intent=false`, "no force" `--policy.use_force=false`, "no FiLM" `--policy.use_film=false` (BAKU-like).
+(`{" ".join(PAPER_ACTING_FLAGS)}`). The ablations, where run (`--ablations`), train IDAGC with one part removed:
+{"; ".join(f'"{m}" `{" ".join(METHODS[m][1:])}`' for m in ABLATIONS)} ("no FiLM" is BAKU-like).
 
 {_table([{"method": m, **{t.removesuffix("-v0"): v for t, v in s.items()}} for m, s in success.items()],
          ["method", *(t.removesuffix("-v0") for t in TASKS)])}
