@@ -61,6 +61,9 @@ class IDAGCConfig(PreTrainedConfig):
     # Intent encoder (HIE). Needs the motion window; the human window is optional.
     use_intent: bool = True
     use_human_track: bool = True
+    # A trunk token of the newest hand-track sample [x, xdot] (normalized): the HIE's Z is translation invariant,
+    # so without it the action decoder does not know where the hand is (the handover place, the pointed object).
+    use_track_token: bool = True
     use_mode_head: bool = True
     # Training: gate the HIE input with the `intent.mode` label (teacher forcing) instead of the prediction.
     teacher_forced_mode_gating: bool = True
@@ -266,6 +269,11 @@ class IDAGCConfig(PreTrainedConfig):
         F/T window and the EE pose, the sensor's frame, among the action anchors)."""
         return (self.use_force and self.physical_compliance_stiffness is not None
                 and len(self.action_anchor_state_indices) >= 6)
+
+    @property
+    def uses_track_token(self) -> bool:
+        """Whether the trunk gets the track token (it is part of the intent path: off without the HIE)."""
+        return self.use_intent and self.use_track_token
 
     @property
     def intent_track_key(self) -> str:

@@ -8,7 +8,8 @@ One forward pass, as in the paper's Fig. 2:
     force window   -> causal conv (+ spectrogram ResNet) -----> force token
     [task, views, state, force] -> mode head -> mode logits
     mode selects X (hand track, + force in physical interaction) -> HIE -> Z -> Z token
-    [task, views, state, force, Z, action] -> causal Transformer -> action token -> MLP -> chunk
+    newest hand-track sample [x, xdot] -> linear ----------------> track token
+    [task, views, state, force, Z, track, action] -> causal Transformer -> action token -> MLP -> chunk
     chunk + current pose from the state -> set-points (state-anchored actions)
     acting in physical interaction (switches): x, y, z set-points from the HIE's predicted hand
     trajectory, and moved by the human's push (compliance)
@@ -79,9 +80,12 @@ class IDAGCNetwork(nn.Module):
             self.z_token = nn.Linear(config.latent_dim, d)
         else:
             self.intent = self.intent_frame = None
+        # Z is translation invariant (intent frame): where the hand is comes in its own token.
+        self.track_token = nn.Linear(6, d) if config.uses_track_token else None
         self.action_token = nn.Parameter(torch.randn(1, 1, d) * 0.02)
         self.trunk = CausalTransformer(d, config.n_heads, config.n_layers, config.dim_feedforward, config.dropout,
-                                       max_tokens=num_obs_tokens + int(config.use_intent) + 1)
+                                       max_tokens=num_obs_tokens + int(config.use_intent) + int(config.uses_track_token)
+                                       + 1)
         self.action_head = ActionHead(d, config.head_hidden_dim, config.chunk_size, config.action_dim)
         self.action_anchor = (ActionAnchor(dataset_stats, config.state_key, "action", config.action_anchor_state_indices,
                                            config.action_offset_scales)
@@ -143,6 +147,8 @@ class IDAGCNetwork(nn.Module):
             # The decoded trajectory feeds the reconstruction loss and the intent set-point; otherwise skip it.
             intent = self.intent(past, target, future_mask, sample=sample_z, decode=decode_intent or future is not None)
             tokens.append(self.z_token(intent.z).unsqueeze(1))
+        if self.track_token is not None:
+            tokens.append(self.track_token(batch[self.config.intent_track_key][:, -1]).unsqueeze(1))
         tokens.append(self.action_token.expand(obs_tokens.shape[0], -1, -1))
         features = self.trunk(torch.cat(tokens, dim=1))
         head = self.action_head(features[:, -1])

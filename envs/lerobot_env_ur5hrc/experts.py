@@ -7,17 +7,24 @@ They read the simulator (object poses, the slot, the hand) and, in physical
 interaction, the human's latent intent p*(t + lookahead): the expert follows what
 the human wants, which is what an intent-estimating policy has to infer from the
 force and motion histories.
+
+Where the human points at the object to fetch (`task.pointing`), the expert reaches
+under the pointing hand until the hand has arrived above the object, and only then
+turns to the object's grasp yaw: its choices follow what the robot observes (the
+hand track, then the object below the wrist camera), not privileged knowledge of
+the layout, so a policy can imitate them (the imitation gap of a privileged expert).
 """
 
 import numpy as np
 
 from .sim import SHAPE_HALF_HEIGHT
-from .tasks.base import MODE_PHYSICAL
+from .tasks.base import MODE_PHYSICAL, OBJECT_AREA
 
 LOOKAHEAD = 0.15  # s ahead on the human's latent trajectory
 MAX_STEP = 0.03  # m per 10 Hz step: about 0.35 m/s through the impedance controller
 APPROACH_HEIGHT = 0.12
 LIFT_HEIGHT = 0.22
+POINTED_RADIUS = 0.03  # m: the hand is above the pointed spot (xy) once this close to it
 
 
 def _toward(current: np.ndarray, goal: np.ndarray, max_step: float = MAX_STEP) -> np.ndarray:
@@ -49,6 +56,7 @@ class _Expert:
         self.phase = "start"
         self.counter = 0
         self.yaw = 0.0
+        self.pointed = False  # the pointing hand has arrived above the object
 
     def _action(self, pos: np.ndarray, gripper: float, yaw: float = 0.0) -> np.ndarray:
         return np.array([*pos, 0.0, 0.0, yaw, gripper], dtype=np.float32)
@@ -63,11 +71,14 @@ class _Expert:
         sim = self.sim
         tcp, pos = sim.ee_pos, sim.object_pos(obj.name)
         if self.phase == "start":
-            self.yaw = _yaw(sim.data.xquat[sim.object_bodies[obj.name]], obj.shape)
             self.phase = "approach"
         if self.phase == "approach":
             goal = pos + np.array([0.0, 0.0, APPROACH_HEIGHT])
+            if not self._pointed_at(pos):
+                goal[:2] = self._under_hand()
+                return self._action(_toward(tcp, goal), 0.0, self.yaw)
             if np.linalg.norm(goal - tcp) < 0.01:
+                self.yaw = _yaw(sim.data.xquat[sim.object_bodies[obj.name]], obj.shape)
                 self.phase = "descend"
             return self._action(_toward(tcp, goal), 0.0, self.yaw)
         if self.phase == "descend":
@@ -88,6 +99,19 @@ class _Expert:
                 return None
             return self._action(_toward(tcp, np.array([tcp[0], tcp[1], LIFT_HEIGHT])), 1.0, self.yaw)
         return None
+
+    def _pointed_at(self, pos: np.ndarray) -> bool:
+        """Whether the human has pointed at the object (always, in tasks without a pointing gesture)."""
+        if getattr(self.task, "pointing", None) is None:
+            return True
+        hand = self.task.human.hand_pos
+        self.pointed = self.pointed or np.linalg.norm(hand[:2] - pos[:2]) < POINTED_RADIUS
+        return self.pointed
+
+    def _under_hand(self) -> np.ndarray:
+        """The hand's xy, kept inside the area objects lie in."""
+        low, high = OBJECT_AREA
+        return np.clip(self.task.human.hand_pos[:2], low, high)
 
     def _bring_to_hand(self, obj) -> np.ndarray:
         sim = self.sim

@@ -27,7 +27,7 @@ def test_tiny_idagc_overfits_a_tiny_recording(recorded_dataset, build_tiny_polic
     optimizer = torch.optim.AdamW(policy.get_optim_params(), lr=2e-3)
     policy.train()
     history = []
-    for _ in range(150):
+    for _ in range(200):
         loss, info = policy.forward(batch)
         optimizer.zero_grad()
         loss.backward()
@@ -281,3 +281,21 @@ def test_intent_patch_that_does_not_divide_the_windows_is_an_error_naming_the_fi
 
     with pytest.raises(ValueError, match=r"intent_patch_size \(7\) must divide.*--policy.intent_patch_size=10"):
         IDAGCConfig(intent_patch_size=7)
+
+
+@pytest.mark.parametrize("track_token", [True, False])
+def test_the_action_sees_where_the_hand_is_only_through_the_track_token(synthetic_dataset_root, build_tiny_policy,
+                                                                        load_training_batch, track_token):
+    """The HIE works in a frame relative to the hand's newest sample, so moving the whole hand track
+    leaves Z unchanged; the track token is what tells the action decoder where the hand is."""
+    policy, pre, _, _ = build_tiny_policy(synthetic_dataset_root, use_track_token=track_token)
+    obs = pre(_observation(load_training_batch(synthetic_dataset_root, policy.config)[0]))
+    moved = dict(obs)
+    moved["observation.human"] = obs["observation.human"].clone()
+    moved["observation.human"][..., :3] += 0.5  # the same motion half a standard deviation away
+    network = policy.network.eval()
+    with torch.no_grad():
+        out, out_moved = network(obs, sample_z=False), network(moved, sample_z=False)
+    torch.testing.assert_close(out.intent.z, out_moved.intent.z, rtol=0, atol=1e-4)
+    changed = (out.actions - out_moved.actions).abs().max().item()
+    assert (changed > 1e-4) == track_token, changed

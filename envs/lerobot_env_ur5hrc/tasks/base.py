@@ -22,6 +22,10 @@ COLOURS = {
 Q_SEED = np.array([np.pi, -np.pi / 2, np.pi / 2, -np.pi / 2, -np.pi / 2, 0.0])
 # Where the human's hand rests when it is not involved (out of the way, on the human's side).
 HAND_REST = np.array([0.95, 0.0, 0.35])
+# Where objects lie: (x, y) low and high corners in the base frame.
+OBJECT_AREA = ((0.40, -0.17), (0.62, 0.17))
+# How high above the object the human's hand hovers when pointing at it.
+POINT_HEIGHT = 0.16
 # Handle-to-TCP offset with the tool pointing down: the hand holds the gripper body above the fingers.
 HANDLE_ABOVE_TCP = 0.08
 
@@ -54,6 +58,8 @@ class Task:
         self.mode = MODE_AUTONOMOUS
         self.instruction = ""
         self.human: ScriptedHuman | None = None
+        # Where the human's hand points (hovers) to name the object to fetch; None: no pointing gesture.
+        self.pointing: np.ndarray | None = None
 
     def reset(self, sim: UR5Sim, rng: np.random.Generator, profile: HumanProfile) -> None:
         raise NotImplementedError
@@ -78,11 +84,17 @@ class Task:
         sim.reset(q, rng, human)
         self.human = human
 
+    def point_at(self, sim: UR5Sim, obj: "SceneObject", dwell: float = 1.0) -> None:
+        """The human's hand moves above the object, hovers there for `dwell` s: "this one"."""
+        self.pointing = sim.object_pos(obj.name) + np.array([0.0, 0.0, POINT_HEIGHT])
+        self.human.move_to(self.pointing)
+        self.human.wait(dwell)
+
     def layout_objects(self, sim: UR5Sim, rng: np.random.Generator) -> list[SceneObject]:
         """Three distinct (colour, shape) objects at non-overlapping spots in front of the robot."""
         combos = [(c, s) for c in COLOURS for s in SHAPES]
         picks = rng.choice(len(combos), size=N_OBJECTS, replace=False)
-        spots = _spread_points(rng, N_OBJECTS, low=(0.40, -0.17), high=(0.62, 0.17), min_gap=0.10)
+        spots = _spread_points(rng, N_OBJECTS, low=OBJECT_AREA[0], high=OBJECT_AREA[1], min_gap=0.10)
         objects = []
         for name, pick, (x, y) in zip(sim.object_names, picks, spots, strict=True):
             colour, shape = combos[pick]

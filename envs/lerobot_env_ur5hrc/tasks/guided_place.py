@@ -1,6 +1,7 @@
 """GuidedPlace: the paper's long-horizon placing task (Sec. V-C).
 
-1. remote cooperation: grasp the named object and bring it to the waiting hand;
+1. remote cooperation: the human points at the named object; grasp it and bring it
+   to the waiting hand;
 2. physical interaction: the human takes the EE handle and guides the arm to the
    right one of two slots, which lie outside both cameras' view until the arm is
    above them (some humans, always a conflicting one, head for the wrong slot
@@ -38,6 +39,7 @@ class GuidedPlace(Task):
         objects = self.layout_objects(sim, rng)
         self.target = objects[rng.integers(len(objects))]
         sim.settle()
+        self.point_at(sim, self.target)
         human.move_to(random_handover_place(rng))
         self.wrong_first = rng.random() < WRONG_SLOT_PROBABILITY + (1 - WRONG_SLOT_PROBABILITY) * profile.disagreement
         self.redirect_at = None

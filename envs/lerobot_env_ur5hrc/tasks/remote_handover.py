@@ -37,8 +37,7 @@ class RemoteHandover(Task):
         self.target = objects[rng.integers(len(objects))]
         sim.settle()
         self.handover_place = random_handover_place(rng)
-        human.move_to(sim.object_pos(self.target.name) + np.array([0.0, 0.0, 0.16]))  # point at it
-        human.wait(1.0)
+        self.point_at(sim, self.target)
         human.move_to(self.handover_place)
         self.new_place = None
         if rng.random() < NEW_PLACE_PROBABILITY + (1 - NEW_PLACE_PROBABILITY) * profile.disagreement:
