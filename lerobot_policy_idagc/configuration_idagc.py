@@ -94,7 +94,7 @@ class IDAGCConfig(PreTrainedConfig):
     # ResNet-18 stages run on the spectrogram (4 = all; a 9 x 13 spectrogram is 2 x 2 after stage 2).
     spectrogram_resnet_stages: int = 2
 
-    # Trunk: GPT-style Transformer decoder over [task, views, state, force, Z, action token].
+    # Trunk: GPT-style Transformer decoder over [task, views, state, force, Z, track, action token].
     dim_model: int = 256
     n_layers: int = 8
     n_heads: int = 4

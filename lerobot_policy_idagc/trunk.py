@@ -1,6 +1,6 @@
 """GPT-style Transformer decoder fusing the modality tokens (BAKU's trunk).
 
-Tokens are ordered [task, views..., state, force, Z, action]; a causal mask lets
+Tokens are ordered [task, views..., state, force, Z, track, action]; a causal mask lets
 each token attend only to itself and earlier tokens, so the action token, last in
 its step, sees every observation of its step and no later data.
 """
