@@ -60,6 +60,7 @@ class Task:
         self.human: ScriptedHuman | None = None
         # Where the human's hand points (hovers) to name the object to fetch; None: no pointing gesture.
         self.pointing: np.ndarray | None = None
+        self._after_pointing: np.ndarray | None = None  # where the hand goes once the robot holds the object
 
     def reset(self, sim: UR5Sim, rng: np.random.Generator, profile: HumanProfile) -> None:
         raise NotImplementedError
@@ -84,11 +85,25 @@ class Task:
         sim.reset(q, rng, human)
         self.human = human
 
-    def point_at(self, sim: UR5Sim, obj: "SceneObject", dwell: float = 1.0) -> None:
-        """The human's hand moves above the object, hovers there for `dwell` s: "this one"."""
+    def point_at(self, sim: UR5Sim, obj: "SceneObject", then: np.ndarray) -> None:
+        """The human's hand moves above the object and points ("this one") until the robot holds it, then
+        goes to `then` (`update_pointing`)."""
         self.pointing = sim.object_pos(obj.name) + np.array([0.0, 0.0, POINT_HEIGHT])
         self.human.move_to(self.pointing)
-        self.human.wait(dwell)
+        self._after_pointing = np.asarray(then, dtype=float)
+
+    def update_pointing(self, sim: UR5Sim, obj: "SceneObject") -> bool:
+        """Call every step while pointing: True at the step the robot holds `obj` and the hand leaves."""
+        if self._after_pointing is None or sim.held_object != obj.name:
+            return False
+        self.human.move_to(self._after_pointing)
+        self._after_pointing = None
+        return True
+
+    def handed_over(self, sim: UR5Sim, obj: "SceneObject") -> bool:
+        """The object held at the hand, which has stopped pointing and arrived where it waits (not while
+        it leaves the object it pointed at, right above the lifted object)."""
+        return self._after_pointing is None and self.human.finished(sim.data.time) and self.object_at_hand(sim, obj)
 
     def layout_objects(self, sim: UR5Sim, rng: np.random.Generator) -> list[SceneObject]:
         """Three distinct (colour, shape) objects at non-overlapping spots in front of the robot."""

@@ -1,7 +1,7 @@
 """GuidedPlace: the paper's long-horizon placing task (Sec. V-C).
 
-1. remote cooperation: the human points at the named object; grasp it and bring it
-   to the waiting hand;
+1. remote cooperation: the human points at the named object until the robot holds
+   it; bring it to the waiting hand;
 2. physical interaction: the human takes the EE handle and guides the arm to the
    right one of two slots, which lie outside both cameras' view until the arm is
    above them (some humans, always a conflicting one, head for the wrong slot
@@ -39,8 +39,7 @@ class GuidedPlace(Task):
         objects = self.layout_objects(sim, rng)
         self.target = objects[rng.integers(len(objects))]
         sim.settle()
-        self.point_at(sim, self.target)
-        human.move_to(random_handover_place(rng))
+        self.point_at(sim, self.target, then=random_handover_place(rng))
         self.wrong_first = rng.random() < WRONG_SLOT_PROBABILITY + (1 - WRONG_SLOT_PROBABILITY) * profile.disagreement
         self.redirect_at = None
         self.steps_at_hand = 0
@@ -55,7 +54,8 @@ class GuidedPlace(Task):
     def update(self, sim: UR5Sim) -> None:
         t, human = sim.data.time, self.human
         if self.phase == "bring":
-            self.steps_at_hand = self.steps_at_hand + 1 if self.object_at_hand(sim, self.target) else 0
+            self.update_pointing(sim, self.target)
+            self.steps_at_hand = self.steps_at_hand + 1 if self.handed_over(sim, self.target) else 0
             if self.steps_at_hand >= HANDOFF_STEPS:
                 human.grab(t, sim.handle_pos)
                 first = 1 - self.right_slot if self.wrong_first else self.right_slot

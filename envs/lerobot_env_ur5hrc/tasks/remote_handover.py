@@ -1,9 +1,9 @@
 """RemoteHandover: remote cooperation, "hand me the <colour> <shape>".
 
-The human's hand enters, points at the named object (hovers above it), then
-waits at a random handover place. Some humans (always a conflicting one) move
-the handover place once the robot has picked the object up: an intent change.
-Success: the named object held within 5 cm of the hand.
+The human's hand enters and points at the named object (hovers above it) until
+the robot holds it, then goes to a random handover place and waits. Some humans
+(always a conflicting one) change the handover place half way there: an intent
+change. Success: the named object held within 5 cm of the waiting hand.
 """
 
 import numpy as np
@@ -37,9 +37,8 @@ class RemoteHandover(Task):
         self.target = objects[rng.integers(len(objects))]
         sim.settle()
         self.handover_place = random_handover_place(rng)
-        self.point_at(sim, self.target)
-        human.move_to(self.handover_place)
-        self.new_place = None
+        self.point_at(sim, self.target, then=self.handover_place)
+        self.new_place = self.redirect_at = None
         if rng.random() < NEW_PLACE_PROBABILITY + (1 - NEW_PLACE_PROBABILITY) * profile.disagreement:
             place = random_handover_place(rng)
             while np.linalg.norm(place - self.handover_place) < 0.12:
@@ -49,13 +48,16 @@ class RemoteHandover(Task):
         self.instruction = f"hand me the {self.target.description}"
 
     def update(self, sim: UR5Sim) -> None:
-        if self.new_place is not None and sim.held_object == self.target.name:
+        if self.update_pointing(sim, self.target) and self.new_place is not None:
+            segment = self.human.last_segment()
+            self.redirect_at = segment.start_time + 0.5 * segment.duration
+        elif self.redirect_at is not None and sim.data.time >= self.redirect_at:
             self.human.redirect(sim.data.time, [self.new_place])
             self.handover_place = self.new_place
-            self.new_place = None
+            self.new_place = self.redirect_at = None
 
     def is_success(self, sim: UR5Sim) -> bool:
-        return self.object_at_hand(sim, self.target)
+        return self.handed_over(sim, self.target)
 
     def stages_done(self, sim: UR5Sim) -> int:
         if sim.held_object == self.target.name:
