@@ -80,3 +80,35 @@ def test_a_robot_that_holds_still_reaches_no_stage(task, make_env, rollout):
     still = np.concatenate([obs["agent_pos"][7:13], [0.0]]).astype(np.float32)  # start pose, gripper open
     steps = rollout(env, seed=0, policy=lambda obs: still, max_steps=40)
     assert [info["stages_reached"] for _, info in steps] == [0] * 40
+
+
+@pytest.mark.parametrize("task", ["RemoteHandover", "GuidedPlace"])
+def test_the_hand_points_at_the_named_object_until_the_robot_holds_it(task, make_env, rollout):
+    env = make_env(task)
+    env.reset(seed=3)
+    rules = env.unwrapped.task_rules
+    pointed = rules.pointing.copy()
+    assert np.linalg.norm(pointed[:2] - env.unwrapped.sim.object_pos(rules.target.name)[:2]) < 1e-6
+    obs, _ = env.reset(seed=3)
+    still = np.concatenate([obs["agent_pos"][7:13], [0.0]]).astype(np.float32)
+    rollout(env, seed=3, policy=lambda obs: still, max_steps=120)  # 12 s of a robot that never grasps
+    assert np.linalg.norm(rules.human.hand_pos - pointed) < 0.03
+    steps = rollout(env, seed=3)  # the expert: once it holds the object the hand leaves for the handover
+    assert steps[-1][1]["is_success"]
+    assert np.linalg.norm(rules.human.hand_pos - pointed) > 0.05
+
+
+def test_the_expert_reaches_under_the_pointing_hand(make_env):
+    """Its first moves head where the hand is (kept inside the object area), not for the object it knows."""
+    env = make_env("RemoteHandover")
+    obs, _ = env.reset(seed=3)  # a layout where the hand and the object lie in different directions
+    expert = make_expert(env)
+    expert.reset()
+    sim, rules = env.unwrapped.sim, env.unwrapped.task_rules
+    action = expert(obs)
+    under_hand = np.clip(rules.human.hand_pos[:2], (0.40, -0.17), (0.62, 0.17))
+    to_hand, to_object = under_hand - sim.ee_pos[:2], sim.object_pos(rules.target.name)[:2] - sim.ee_pos[:2]
+    step = action[:2] - sim.ee_pos[:2]
+    assert step @ to_hand / np.linalg.norm(to_hand) > 0.9 * np.linalg.norm(step)
+    assert np.linalg.norm(to_hand / np.linalg.norm(to_hand) - to_object / np.linalg.norm(to_object)) > 0.5
+    assert action[5] == 0.0  # the grasp yaw comes once above the object
