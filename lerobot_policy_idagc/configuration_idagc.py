@@ -61,8 +61,8 @@ class IDAGCConfig(PreTrainedConfig):
     # Intent encoder (HIE). Needs the motion window; the human window is optional.
     use_intent: bool = True
     use_human_track: bool = True
-    # A trunk token of the newest hand-track sample [x, xdot] (normalized): the HIE's Z is translation invariant,
-    # so without it the action decoder does not know where the hand is (the handover place, the pointed object).
+    # A trunk token of the newest hand-track sample [x - x_EE, xdot]: the HIE's Z is translation invariant, so
+    # without it the action decoder does not know where the hand is (the handover place, the pointed object).
     use_track_token: bool = True
     use_mode_head: bool = True
     # Training: gate the HIE input with the `intent.mode` label (teacher forcing) instead of the prediction.

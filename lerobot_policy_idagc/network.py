@@ -8,7 +8,7 @@ One forward pass, as in the paper's Fig. 2:
     force window   -> causal conv (+ spectrogram ResNet) -----> force token
     [task, views, state, force] -> mode head -> mode logits
     mode selects X (hand track, + force in physical interaction) -> HIE -> Z -> Z token
-    newest hand-track sample [x, xdot] -> linear ----------------> track token
+    newest hand-track sample [x - x_EE, xdot] -> linear ---------> track token
     [task, views, state, force, Z, track, action] -> causal Transformer -> action token -> MLP -> chunk
     chunk + current pose from the state -> set-points (state-anchored actions)
     acting in physical interaction (switches): x, y, z set-points from the HIE's predicted hand
@@ -35,6 +35,8 @@ from .trunk import CausalTransformer
 
 # Where the preprocessor puts the cached sentence embedding of the task string.
 TASK_EMBEDDING_KEY = "observation.language.embedding"
+# Metres per unit of the track token's hand-to-EE position (the hand is within about a metre of the EE).
+TRACK_POSITION_UNIT = 0.1
 
 
 @dataclass
@@ -80,7 +82,7 @@ class IDAGCNetwork(nn.Module):
             self.z_token = nn.Linear(config.latent_dim, d)
         else:
             self.intent = self.intent_frame = None
-        # Z is translation invariant (intent frame): where the hand is comes in its own token.
+        # Z is translation invariant (intent frame): where the hand is, relative to the EE, comes in its own token.
         self.track_token = nn.Linear(6, d) if config.uses_track_token else None
         self.action_token = nn.Parameter(torch.randn(1, 1, d) * 0.02)
         self.trunk = CausalTransformer(d, config.n_heads, config.n_layers, config.dim_feedforward, config.dropout,
@@ -148,12 +150,23 @@ class IDAGCNetwork(nn.Module):
             intent = self.intent(past, target, future_mask, sample=sample_z, decode=decode_intent or future is not None)
             tokens.append(self.z_token(intent.z).unsqueeze(1))
         if self.track_token is not None:
-            tokens.append(self.track_token(batch[self.config.intent_track_key][:, -1]).unsqueeze(1))
+            tokens.append(self.track_token(self.track_token_input(batch)).unsqueeze(1))
         tokens.append(self.action_token.expand(obs_tokens.shape[0], -1, -1))
         features = self.trunk(torch.cat(tokens, dim=1))
         head = self.action_head(features[:, -1])
         actions = head if self.action_anchor is None else self.action_anchor(head, batch[self.config.state_key])
         return NetworkOutput(actions, head, mode_logits, mode, intent, target, anchor)
+
+    def track_token_input(self, batch: dict[str, Tensor]) -> Tensor:
+        """(B, 6): the newest hand sample, its position relative to the EE in units of TRACK_POSITION_UNIT
+        (in the action anchor's frame, so reaching the hand is an offset the head already predicts), and its
+        normalized velocity. Without x, y, z anchors: the normalized absolute sample."""
+        cfg, newest = self.config, batch[self.config.intent_track_key][:, -1]
+        if self.action_anchor is None or len(cfg.action_anchor_state_indices) < 3:
+            return newest
+        hand = self.intent_frame.anchor(batch[cfg.intent_track_key])[:, :3]
+        ee = self.action_anchor.pose(batch[cfg.state_key])[:, :3]
+        return torch.cat([(hand - ee) / TRACK_POSITION_UNIT, newest[:, 3:6]], dim=-1)
 
     def head_units(self, actions: Tensor, batch: dict[str, Tensor]) -> Tensor:
         """Normalized actions (B, chunk, A) in the action head's units: the behaviour-cloning target."""

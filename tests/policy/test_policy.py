@@ -299,3 +299,19 @@ def test_the_action_sees_where_the_hand_is_only_through_the_track_token(syntheti
     torch.testing.assert_close(out.intent.z, out_moved.intent.z, rtol=0, atol=1e-4)
     changed = (out.actions - out_moved.actions).abs().max().item()
     assert (changed > 1e-4) == track_token, changed
+
+
+def test_the_track_token_reads_the_hand_relative_to_the_end_effector(synthetic_dataset_root, build_tiny_policy,
+                                                                    load_training_batch):
+    """Hand and EE moved by the same metres: the same token input (reaching the hand is an offset)."""
+    policy, pre, _, _ = build_tiny_policy(synthetic_dataset_root)
+    obs = pre(_observation(load_training_batch(synthetic_dataset_root, policy.config)[0]))
+    network, shift = policy.network, torch.tensor([0.05, -0.03, 0.02])
+    moved = dict(obs)
+    moved["observation.state"] = obs["observation.state"].clone()
+    moved["observation.state"][:, 7:10] += shift / network.action_anchor.state_std[:3]
+    moved["observation.human"] = obs["observation.human"].clone()
+    moved["observation.human"][..., :3] += shift / network.intent_frame.track_std[:3]
+    torch.testing.assert_close(network.track_token_input(moved), network.track_token_input(obs), rtol=0, atol=1e-4)
+    hand_only = dict(moved, **{"observation.state": obs["observation.state"]})
+    assert (network.track_token_input(hand_only) - network.track_token_input(obs))[:, :3].abs().min() > 0.1
