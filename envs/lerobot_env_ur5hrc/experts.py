@@ -102,7 +102,7 @@ class _Expert:
 
     def _pointed_at(self, pos: np.ndarray) -> bool:
         """Whether the human has pointed at the object (always, in tasks without a pointing gesture)."""
-        if getattr(self.task, "pointing", None) is None:
+        if self.task.pointing is None:
             return True
         hand = self.task.human.hand_pos
         self.pointed = self.pointed or np.linalg.norm(hand[:2] - pos[:2]) < POINTED_RADIUS
