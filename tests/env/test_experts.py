@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from lerobot_env_ur5hrc import PROFILES, make_expert
+from lerobot_env_ur5hrc.tasks.base import OBJECT_AREA
 
 TASK_NAMES = ("PHRIObstacle", "RemoteHandover", "GuidedPlace")
 
@@ -106,7 +107,7 @@ def test_the_expert_reaches_under_the_pointing_hand(make_env):
     expert.reset()
     sim, rules = env.unwrapped.sim, env.unwrapped.task_rules
     action = expert(obs)
-    under_hand = np.clip(rules.human.hand_pos[:2], (0.40, -0.17), (0.62, 0.17))
+    under_hand = np.clip(rules.human.hand_pos[:2], *OBJECT_AREA)
     to_hand, to_object = under_hand - sim.ee_pos[:2], sim.object_pos(rules.target.name)[:2] - sim.ee_pos[:2]
     step = action[:2] - sim.ee_pos[:2]
     assert step @ to_hand / np.linalg.norm(to_hand) > 0.9 * np.linalg.norm(step)
