@@ -188,6 +188,13 @@ class UR5Sim:
         """Move a static scene body (obstacle, slot); call after `reset`, which restores the defaults."""
         self.data.mocap_pos[self.model.body_mocapid[self.model.body(body).id]] = pos
 
+    def place_goal_marker(self, pos: np.ndarray) -> None:
+        """The goal marker's ball at `pos`, its post reaching down to the table (the post is visual only)."""
+        self.place_mocap("goal_marker", pos)
+        post = self.model.geom("goal_post").id
+        self.model.geom_size[post, 1] = pos[2] / 2
+        self.model.geom_pos[post, 2] = -pos[2] / 2
+
     # ---------------------------------------------------------------- stepping
     def run_ticks(self, n_ticks: int) -> None:
         """Advance n_ticks controller ticks; F/T readings are computed per batch of up to 10 ticks."""

@@ -53,6 +53,11 @@ class Runner:
         self._record({"stage": name, "command": what, "exit_code": 0, "seconds": round(seconds, 1)})
 
     def _record(self, entry: dict) -> None:
-        """A stage run again replaces its earlier entry: the ledger lists what made the current outputs."""
+        """A stage run again replaces its earlier entry: the ledger lists what made the current outputs.
+
+        Read again before writing, so two reports sharing OUT (e.g. the ablations trained beside the main run)
+        keep each other's entries."""
+        if self.ledger.is_file():
+            self.commands = json.loads(self.ledger.read_text())
         self.commands = [c for c in self.commands if c["stage"] != entry["stage"]] + [entry]
         self.ledger.write_text(json.dumps(self.commands, indent=2) + "\n")

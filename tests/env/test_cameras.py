@@ -1,4 +1,5 @@
-"""What the cameras may and may not see: the obstacle never, the slots only once the arm is guided there."""
+"""What the cameras may and may not see: the obstacle never, the slots only once the arm is guided there,
+PHRIObstacle's goal marker always."""
 
 import mujoco
 import numpy as np
@@ -39,6 +40,29 @@ def test_obstacle_is_in_view_but_never_rendered(make_env):
         revealed = render_both(env)[0]
         option.geomgroup[OBSTACLE_GROUP] = 0
         assert np.abs(revealed.astype(int) - with_obstacle[0]).sum() > 0
+
+
+def test_phri_goal_marker_stands_at_b_in_the_front_view(make_env):
+    env = make_env("PHRIObstacle", render_cameras=True, image_size=64)
+    sim = env.unwrapped.sim
+    for seed in range(6):  # both path directions
+        env.reset(seed=seed)
+        target = env.unwrapped.task_rules.target
+        mujoco.mj_kinematics(sim.model, sim.data)
+        np.testing.assert_allclose(sim.data.xpos[sim.model.body("goal_marker").id], target)
+        post = sim.model.geom("goal_post").id
+        assert abs(sim.data.geom_xpos[post, 2] - sim.model.geom_size[post, 1]) < 1e-9  # its foot on the table
+        front, front_without = render_both(env)[0], render_without(env, "goal_marker")[0]
+        assert np.abs(front.astype(int) - front_without).sum() > 0
+
+
+def test_goal_marker_is_off_the_table_in_the_other_tasks(make_env):
+    for task in ("RemoteHandover", "GuidedPlace"):
+        env = make_env(task, render_cameras=True, image_size=64)
+        env.reset(seed=0)
+        sim = env.unwrapped.sim
+        mujoco.mj_kinematics(sim.model, sim.data)
+        assert sim.data.xpos[sim.model.body("goal_marker").id][2] < 0
 
 
 def test_slots_stay_out_of_view_until_the_human_guides_the_arm_there(make_env):

@@ -26,3 +26,12 @@ def test_threads_reach_the_command_and_the_ledger(tmp_path):
     runner.run("threads", read, threads=3)
     entry = json.loads((tmp_path / "commands.json").read_text())[-1]
     assert entry["command"].startswith("OMP_NUM_THREADS=3 ") and (tmp_path / entry["log"]).read_text() == "3\n"
+
+
+def test_two_runners_sharing_out_keep_each_others_entries(tmp_path):
+    main, beside = Runner(tmp_path), Runner(tmp_path)  # both read the (empty) ledger before either writes
+    main.note("train_idagc", "in-process: main", 1.0)
+    beside.note("train_idagc_no_film", "in-process: beside", 1.0)
+    main.note("intent", "in-process: main", 1.0)
+    stages = [entry["stage"] for entry in json.loads((tmp_path / "commands.json").read_text())]
+    assert stages == ["train_idagc", "train_idagc_no_film", "intent"]

@@ -162,6 +162,12 @@
       <geom class="visual" type="box" size="0.004 0.045 0.008" pos="-0.045 0 0" rgba="0.9 0.9 0.9 1"/>
     </body>
 
+    <!-- PHRIObstacle's goal B, visible: a magenta ball on a post down to the table (UR5Sim.place_goal_marker) -->
+    <body name="goal_marker" mocap="true" pos="3 -2.5 -0.5">
+      <geom class="visual" type="sphere" size="0.022" rgba="0.9 0.2 0.85 1"/>
+      <geom name="goal_post" class="visual" type="cylinder" size="0.006 0.08" pos="0 0 -0.08" rgba="0.9 0.2 0.85 1"/>
+    </body>
+
     <!-- Obstacles the policy cannot see (group 3, hidden by the renderer). Mocap: static, placed per episode -->
     <body name="obstacle_low" mocap="true" pos="3 -1.5 -0.5">
       <geom name="obstacle_low" class="obstacle" type="box" size="0.06 0.10 0.11"/>

@@ -5,7 +5,9 @@ A to B. On the path stands an obstacle that the cameras do not render: a low
 wide one (the human guides the arm over it) or a high pillar (around it, on the
 robot's side, so the arm never straddles it). The human notices it at a
 profile-dependent distance, redirects the latent goal through two via points,
-then lets go; the robot must finish to B alone.
+then lets go; the robot must finish to B alone. B is marked in the scene (a
+magenta ball on a post): without it the robot cannot know where to stop once
+the human's hand is gone.
 Success: TCP within 3 cm of B after the release, and no contact with the obstacle
 (contact ends the episode).
 """
@@ -57,6 +59,7 @@ class PHRIObstacle(Task):
         self.start_arm(sim, rng, self.start, human)
         used = "obstacle_low" if self.kind == "low" else "obstacle_high"
         sim.place_mocap(used, obstacle_pos)  # the other one stays parked off the table
+        sim.place_goal_marker(self.target)  # B is marked in the scene: the robot finishes to it alone
         self.layout_objects(sim, rng)  # decoration: they sit below the path
         sim.settle()
         human.grab(sim.data.time, sim.handle_pos)
@@ -73,7 +76,7 @@ class PHRIObstacle(Task):
         self.noticed = False
         self.released = False
         self.mode = MODE_PHYSICAL
-        self.instruction = "move with me to the goal and follow my guidance around what you cannot see"
+        self.instruction = "move with me to the magenta goal and follow my guidance around what you cannot see"
 
     def update(self, sim: UR5Sim) -> None:
         t, human = sim.data.time, self.human
