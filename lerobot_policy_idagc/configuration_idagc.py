@@ -64,6 +64,9 @@ class IDAGCConfig(PreTrainedConfig):
     # A trunk token of the newest hand-track sample [x - x_EE, xdot]: the HIE's Z is translation invariant, so
     # without it the action decoder does not know where the hand is (the handover place, the pointed object).
     use_track_token: bool = True
+    # In autonomous work no human directs the robot: the trunk gets the Z and track tokens zeroed there (the HIE
+    # still predicts). Without it a PHRIObstacle policy followed the hand withdrawing after the release.
+    mask_human_when_autonomous: bool = True
     use_mode_head: bool = True
     # Training: gate the HIE input with the `intent.mode` label (teacher forcing) instead of the prediction.
     teacher_forced_mode_gating: bool = True

@@ -22,7 +22,7 @@ from torch import Tensor, nn
 
 from .action_anchor import ActionAnchor
 from .compliance import Compliance
-from .configuration_idagc import MODE_PHYSICAL, NUM_MODES, IDAGCConfig
+from .configuration_idagc import MODE_AUTONOMOUS, MODE_PHYSICAL, NUM_MODES, IDAGCConfig
 from .encoders.force import ForceEncoder
 from .encoders.language import TextEncoder
 from .encoders.state import StateEncoder
@@ -151,6 +151,9 @@ class IDAGCNetwork(nn.Module):
             tokens.append(self.z_token(intent.z).unsqueeze(1))
         if self.track_token is not None:
             tokens.append(self.track_token(self.track_token_input(batch)).unsqueeze(1))
+        if mode is not None and self.config.mask_human_when_autonomous:
+            human = (mode != MODE_AUTONOMOUS).view(-1, 1, 1).to(obs_tokens.dtype)
+            tokens[1:] = [token * human for token in tokens[1:]]  # the Z token and the track token
         tokens.append(self.action_token.expand(obs_tokens.shape[0], -1, -1))
         features = self.trunk(torch.cat(tokens, dim=1))
         head = self.action_head(features[:, -1])

@@ -8,6 +8,7 @@ import torch
 from lerobot.policies.factory import make_pre_post_processors
 
 from lerobot_policy_idagc import IDAGCPolicy
+from lerobot_policy_idagc.configuration_idagc import MODE_AUTONOMOUS, MODE_REMOTE
 from lerobot_policy_idagc.baselines.constant_velocity import ConstantVelocityBaseline
 
 
@@ -293,12 +294,31 @@ def test_the_action_sees_where_the_hand_is_only_through_the_track_token(syntheti
     moved = dict(obs)
     moved["observation.human"] = obs["observation.human"].clone()
     moved["observation.human"][..., :3] += 0.5  # the same motion half a standard deviation away
-    network = policy.network.eval()
+    network, remote = policy.network.eval(), torch.full((obs["observation.state"].shape[0],), MODE_REMOTE)
     with torch.no_grad():
-        out, out_moved = network(obs, sample_z=False), network(moved, sample_z=False)
+        out, out_moved = (network(o, mode_override=remote, sample_z=False) for o in (obs, moved))
     torch.testing.assert_close(out.intent.z, out_moved.intent.z, rtol=0, atol=1e-4)
     changed = (out.actions - out_moved.actions).abs().max().item()
     assert (changed > 1e-4) == track_token, changed
+
+
+@pytest.mark.parametrize("mask", [True, False])
+def test_in_autonomous_work_the_action_ignores_the_hand(synthetic_dataset_root, build_tiny_policy,
+                                                        load_training_batch, mask):
+    """A different hand track (position and motion) changes the action in remote cooperation, and in
+    autonomous work only without the mask."""
+    policy, pre, _, _ = build_tiny_policy(synthetic_dataset_root, mask_human_when_autonomous=mask)
+    obs = pre(_observation(load_training_batch(synthetic_dataset_root, policy.config)[0]))
+    other = dict(obs, **{"observation.human": obs["observation.human"].flip(0)})  # another sample's hand
+    network, b = policy.network.eval(), obs["observation.state"].shape[0]
+    changed = {}
+    with torch.no_grad():
+        for name, mode in (("remote", MODE_REMOTE), ("autonomous", MODE_AUTONOMOUS)):
+            modes = torch.full((b,), mode)
+            a, a_other = (network(o, mode_override=modes, sample_z=False).actions for o in (obs, other))
+            changed[name] = (a - a_other).abs().max().item()
+    assert changed["remote"] > 1e-4
+    assert (changed["autonomous"] < 1e-6) == mask, changed
 
 
 def test_the_track_token_reads_the_hand_relative_to_the_end_effector(synthetic_dataset_root, build_tiny_policy,
