@@ -25,7 +25,6 @@ class Runner:
         self.logs = out / "logs"
         self.logs.mkdir(parents=True, exist_ok=True)
         self.ledger = out / "commands.json"
-        self.commands = json.loads(self.ledger.read_text()) if self.ledger.is_file() else []
 
     def run(self, name: str, args: list[str], threads: int | None = None) -> None:
         """Run `args` (first item a console script of this venv), output to OUT/logs/<name>.log.
@@ -52,12 +51,13 @@ class Runner:
         """Record an in-process stage (no command line) in the ledger."""
         self._record({"stage": name, "command": what, "exit_code": 0, "seconds": round(seconds, 1)})
 
-    def _record(self, entry: dict) -> None:
-        """A stage run again replaces its earlier entry: the ledger lists what made the current outputs.
+    @property
+    def commands(self) -> list[dict]:
+        """The ledger as it is on disk: two reports sharing OUT (e.g. the ablations trained beside the main
+        run) keep each other's entries."""
+        return json.loads(self.ledger.read_text()) if self.ledger.is_file() else []
 
-        Read again before writing, so two reports sharing OUT (e.g. the ablations trained beside the main run)
-        keep each other's entries."""
-        if self.ledger.is_file():
-            self.commands = json.loads(self.ledger.read_text())
-        self.commands = [c for c in self.commands if c["stage"] != entry["stage"]] + [entry]
-        self.ledger.write_text(json.dumps(self.commands, indent=2) + "\n")
+    def _record(self, entry: dict) -> None:
+        """A stage run again replaces its earlier entry: the ledger lists what made the current outputs."""
+        commands = [c for c in self.commands if c["stage"] != entry["stage"]] + [entry]
+        self.ledger.write_text(json.dumps(commands, indent=2) + "\n")
