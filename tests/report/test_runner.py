@@ -29,7 +29,7 @@ def test_threads_reach_the_command_and_the_ledger(tmp_path):
 
 
 def test_two_runners_sharing_out_keep_each_others_entries(tmp_path):
-    main, beside = Runner(tmp_path), Runner(tmp_path)  # both read the (empty) ledger before either writes
+    main, beside = Runner(tmp_path), Runner(tmp_path)  # two reports on one OUT, writing in turns
     main.note("train_idagc", "in-process: main", 1.0)
     beside.note("train_idagc_no_film", "in-process: beside", 1.0)
     main.note("intent", "in-process: main", 1.0)
