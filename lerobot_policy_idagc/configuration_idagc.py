@@ -130,8 +130,7 @@ class IDAGCConfig(PreTrainedConfig):
 
     # Acting in physical interaction (inference only; the three switches below). The defaults are the best
     # measured acting (README, CPU report: theta 150 -> 55 deg, PHRIObstacle success 0 -> 40 %, GuidedPlace
-    # 2 -> 60 %); a
-    # switch whose inputs the policy lacks stays off (`follows_intent`, `complies`).
+    # 2 -> 60 %); a switch whose inputs the policy lacks stays off (`follows_intent`, `complies`).
     # Intent-driven set-point: the position set-point of chunk step k is where the HIE predicts the human's
     # hand k / control_rate_hz + this many seconds ahead, less the hand-to-EE offset (the experts' rule,
     # with the predicted intent instead of the privileged one). None: the action head's. Needs the HIE and
