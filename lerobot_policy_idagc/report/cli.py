@@ -38,7 +38,7 @@ INTENT_ROW, HIE_ALONE_ROW = "IDAGC (HIE)", "HIE alone (baselines' training)"
 
 def stage_record(runner: Runner, size: RunSize, out: Path) -> Path:
     root = out / "data"
-    wanted = size.episodes_per_task * len(TASKS)
+    wanted = size.episodes_per_task * len(size.record_tasks)
     manifest = read_manifest(root)
     if manifest and manifest.get("action_noise", 0.0) != size.action_noise:
         raise StageFailed(f"stage 'record': {root} was recorded with action noise {manifest.get('action_noise', 0.0)} m, "
@@ -46,7 +46,7 @@ def stage_record(runner: Runner, size: RunSize, out: Path) -> Path:
     have = len(manifest["episodes"]) if manifest else 0
     if have >= wanted:
         return root
-    args = ["ur5hrc-record", "--task", *TASKS, "--episodes", str(wanted - have), "--root", str(root),
+    args = ["ur5hrc-record", "--task", *size.record_tasks, "--episodes", str(wanted - have), "--root", str(root),
             "--repo-id", REPO_ID, "--human-profile", "mixed", "--seed", str(size.record_seed),
             "--image-size", str(size.image_size), "--video" if size.video else "--no-video",
             "--action-noise", str(size.action_noise)]

@@ -44,7 +44,7 @@ def slug(method: str) -> str:
 class RunSize:
     name: str
     methods: tuple[str, ...]
-    episodes_per_task: int
+    episodes_per_task: int  # per entry of record_tasks
     image_size: int
     train_steps: int
     batch_size: int
@@ -64,6 +64,9 @@ class RunSize:
     phri_seeds_per_profile: int = 10  # closed-loop PHRIObstacle episodes per human profile and method
     phri_profiles: tuple[str, ...] = ("nominal", "hesitant", "aggressive", "oscillatory", "conflicting")
     record_seed: int = 0
+    # Recording attempts cycle through these; a task named twice gets twice the episodes. Sampling is per
+    # frame, and PHRIObstacle's episodes are the shortest (20 % of the frames at 40/40/40).
+    record_tasks: tuple[str, ...] = TASKS
     # m: DART noise on the recording expert's executed set-points, so the data shows recoveries (ur5hrc-record)
     action_noise: float = 0.01
     eval_seed: int = 100_000  # evaluation seeds never overlap the recorded ones
@@ -108,6 +111,9 @@ QUICK = RunSize(
     held_out_profile="nominal",  # its 18 episodes hold no hesitant one
 )
 
+# PHRIObstacle's 3 cm goal, reached alone after the release, gets twice the episodes of the other tasks.
+PHRI_TWICE = ("PHRIObstacle-v0", "RemoteHandover-v0", "PHRIObstacle-v0", "GuidedPlace-v0")
+
 # The largest run that fits a 2-core CPU in about 75 minutes (IDAGC and ACT only).
 CPU = RunSize(
     name="cpu",
@@ -129,6 +135,7 @@ CPU = RunSize(
     intent_epochs=30,
     phri_seeds_per_profile=4,
     train_threads=2,
+    record_tasks=PHRI_TWICE,
 )
 
 FULL = RunSize(
@@ -141,6 +148,7 @@ FULL = RunSize(
     eval_episodes=50,
     video=True,
     eval_batch_size=10,
+    record_tasks=PHRI_TWICE,
 )
 
 # Seconds-sized, for the report command's own test: proves every stage and file, measures nothing.

@@ -3,7 +3,8 @@
     ur5hrc-record --task GuidedPlace-v0 --episodes 50 --root DIR --repo-id local/ur5hrc_place
     ur5hrc-record --task GuidedPlace-v0 RemoteHandover-v0 PHRIObstacle-v0 --human-profile mixed ...
 
-Several tasks go into one dataset, attempt i running task i mod n with seed `--seed` + i. Only
+Several tasks go into one dataset, attempt i running task i mod n with seed `--seed` + i (a task named
+twice gets twice the attempts). Only
 successful episodes are kept unless `--keep-failed`. Whatever stops the recording (Ctrl-C, an exception),
 the dataset is finalized with every finished episode; `--resume` appends to it later.
 """
@@ -131,7 +132,7 @@ def _open_dataset(config: RecordConfig, t_obs: int) -> tuple[LeRobotDataset, Rec
             t_obs=t_obs,
             image_size=config.image_size,
             video=config.video,
-            tasks=[task_name(task) for task in config.tasks],
+            tasks=list(dict.fromkeys(task_name(task) for task in config.tasks)),
             human_profile=config.human_profile,
             seed=config.seed,
             action_noise=config.action_noise,
