@@ -228,3 +228,14 @@ def test_action_noise_is_executed_but_the_expert_action_is_recorded():
     with pytest.raises(ValueError, match="action-noise"):
         record_module.check_config(record_module.RecordConfig(tasks=["PHRIObstacle-v0"], episodes=1, root=Path("x"),
                                                               repo_id="a/b", action_noise=-0.1))
+
+
+def test_a_task_named_twice_gets_twice_the_episodes_and_one_card_row(tmp_path):
+    root = tmp_path / "weighted"
+    record_module.record(_config(root, tasks=["PHRIObstacle-v0", "RemoteHandover-v0", "PHRIObstacle-v0"],
+                                 episodes=3, video=False, keep_failed=True))
+    manifest = RecordingManifest.read(root)
+    assert [episode.task for episode in manifest.episodes] == ["PHRIObstacle-v0", "RemoteHandover-v0", "PHRIObstacle-v0"]
+    assert manifest.tasks == ["PHRIObstacle-v0", "RemoteHandover-v0"]
+    card = (root / "README.md").read_text()
+    assert card.count("| `lerobot_env_ur5hrc/PHRIObstacle-v0` | 2 |") == 1
