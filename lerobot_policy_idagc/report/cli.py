@@ -43,13 +43,16 @@ def stage_record(runner: Runner, size: RunSize, out: Path) -> Path:
     if manifest and manifest.get("action_noise", 0.0) != size.action_noise:
         raise StageFailed(f"stage 'record': {root} was recorded with action noise {manifest.get('action_noise', 0.0)} m, "
                           f"this size records {size.action_noise} m: pass --fresh to record it again")
+    if manifest and manifest.get("settle_steps", 0) != size.settle_steps:
+        raise StageFailed(f"stage 'record': {root} was recorded with {manifest.get('settle_steps', 0)} settle steps, "
+                          f"this size records {size.settle_steps}: pass --fresh to record it again")
     have = len(manifest["episodes"]) if manifest else 0
     if have >= wanted:
         return root
     args = ["ur5hrc-record", "--task", *size.record_tasks, "--episodes", str(wanted - have), "--root", str(root),
             "--repo-id", REPO_ID, "--human-profile", "mixed", "--seed", str(size.record_seed),
             "--image-size", str(size.image_size), "--video" if size.video else "--no-video",
-            "--action-noise", str(size.action_noise)]
+            "--action-noise", str(size.action_noise), "--settle-steps", str(size.settle_steps)]
     if root.exists():
         args.append("--resume")
     runner.run("record", args)
@@ -287,7 +290,8 @@ Outputs and logs: `{out}`. Every number below comes from the commands listed at 
 ## Dataset
 
 `ur5hrc-record`, mixed human profiles, seeds from {size.record_seed}, {size.image_size} px cameras,
-DART action noise {size.action_noise} m (the expert's executed set-points are perturbed, its own actions recorded).
+DART action noise {size.action_noise} m (the expert's executed set-points are perturbed, its own actions recorded),
+{size.settle_steps} expert steps recorded after each success.
 
 {_table(dataset_rows, ["task", "episodes", "frames", "profiles"])}
 

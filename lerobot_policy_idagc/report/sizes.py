@@ -69,6 +69,7 @@ class RunSize:
     record_tasks: tuple[str, ...] = TASKS
     # m: DART noise on the recording expert's executed set-points, so the data shows recoveries (ur5hrc-record)
     action_noise: float = 0.01
+    settle_steps: int = 0  # expert steps recorded after each success (ur5hrc-record --settle-steps)
     eval_seed: int = 100_000  # evaluation seeds never overlap the recorded ones
     # Human profile whose episodes no policy or baseline trains on: Table II's generalisation slice.
     held_out_profile: str | None = "hesitant"

@@ -47,6 +47,7 @@ def card_description(manifest: RecordingManifest, features: dict) -> str:
         f"- **Action noise (DART):** {manifest.action_noise} m std on the executed position set-point "
         "in physical interaction; "
         "`action` is always the expert's own",
+        f"- **Settling:** {manifest.settle_steps} expert steps recorded after each success",
         "",
         "### Tasks",
         "",

@@ -45,6 +45,7 @@ class RecordingManifest:
     human_profile: str
     seed: int
     action_noise: float = 0.0  # m, std of the DART noise on the executed position set-point
+    settle_steps: int = 0  # expert steps recorded after each success
     t_fut: int = FUTURE_LENGTH
     fps: int = DATASET_FPS
     sensor_rate_hz: int = SENSOR_RATE_HZ

@@ -38,6 +38,8 @@ from .manifest import EpisodeRecord, RecordingManifest
 from .rollout import Episode, run_episode
 from .simulators import MIXED_PROFILE, SimulatorPool, gym_id, human_profiles, profile_for_episode, task_name
 
+MAX_SETTLE_STEPS = 50  # 5 s at 10 Hz
+
 
 @dataclass
 class RecordConfig:
@@ -54,6 +56,7 @@ class RecordConfig:
     max_attempts: int | None = None  # default: 3 attempts per wanted episode
     push_to_hub: bool = False
     action_noise: float = 0.0  # m, std of the noise on the executed position set-point (recorded: the expert's)
+    settle_steps: int = 0  # expert steps still recorded after a success (the robot stopping at its goal)
 
 
 @dataclass
@@ -96,6 +99,8 @@ def check_config(config: RecordConfig) -> None:
         raise ValueError(f"--episodes must be positive, got {config.episodes}")
     if not 0 <= config.action_noise <= 0.05:
         raise ValueError(f"--action-noise is a std in metres within [0, 0.05], got {config.action_noise}")
+    if not 0 <= config.settle_steps <= MAX_SETTLE_STEPS:
+        raise ValueError(f"--settle-steps must lie in [0, {MAX_SETTLE_STEPS}], got {config.settle_steps}")
     if not config.tasks:
         raise ValueError("give at least one --task")
     for task in config.tasks:
@@ -136,6 +141,7 @@ def _open_dataset(config: RecordConfig, t_obs: int) -> tuple[LeRobotDataset, Rec
             human_profile=config.human_profile,
             seed=config.seed,
             action_noise=config.action_noise,
+            settle_steps=config.settle_steps,
         )
         return dataset, manifest
     manifest = RecordingManifest.read(config.root)
@@ -143,6 +149,8 @@ def _open_dataset(config: RecordConfig, t_obs: int) -> tuple[LeRobotDataset, Rec
         raise ValueError(f"--resume: {config.root} has T_obs {manifest.t_obs}, the simulator now gives {t_obs}")
     if config.action_noise != manifest.action_noise:
         raise ValueError(f"--resume: {config.root} was recorded with --action-noise {manifest.action_noise}")
+    if config.settle_steps != manifest.settle_steps:
+        raise ValueError(f"--resume: {config.root} was recorded with --settle-steps {manifest.settle_steps}")
     dataset = LeRobotDataset.resume(config.repo_id, root=config.root)
     manifest.tasks += [task for task in (task_name(t) for t in config.tasks) if task not in manifest.tasks]
     return dataset, manifest
@@ -185,7 +193,8 @@ def _record_episodes(config, dataset, manifest: RecordingManifest, simulators, s
             task = config.tasks[attempt % len(config.tasks)]
             seed = config.seed + attempt
             profile = profile_for_episode(config.human_profile, seed)
-            episode = run_episode(*simulators.get(task, profile), seed=seed, action_noise=config.action_noise)
+            episode = run_episode(*simulators.get(task, profile), seed=seed, action_noise=config.action_noise,
+                                  settle_steps=config.settle_steps)
             keep = episode.success or config.keep_failed
             if keep:
                 _keep_episode(dataset, manifest, episode, task, profile, seed)
@@ -256,6 +265,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--action-noise", type=float, default=0.0,
                         help="m: in physical interaction, execute the expert's position set-point plus Gaussian noise "
                              "of this std and record the expert's action (DART: shows recoveries); default 0")
+    parser.add_argument("--settle-steps", type=int, default=0,
+                        help="expert steps still recorded after each success, so the data shows the robot stopping "
+                             "at its goal (episodes otherwise end as the goal is reached); default 0")
     return parser
 
 
@@ -275,6 +287,7 @@ def main(argv: list[str] | None = None) -> int:
         max_attempts=args.max_attempts,
         push_to_hub=args.push_to_hub,
         action_noise=args.action_noise,
+        settle_steps=args.settle_steps,
     )
     try:
         check_config(config)

@@ -55,7 +55,7 @@ def dataset_frame(observation: dict, info: dict, action: np.ndarray) -> dict:
     return frame
 
 
-def run_episode(env: gym.Env, expert, seed: int, action_noise: float = 0.0) -> Episode:
+def run_episode(env: gym.Env, expert, seed: int, action_noise: float = 0.0, settle_steps: int = 0) -> Episode:
     """Roll the expert out from `env.reset(seed=seed)` until the episode terminates or is truncated.
 
     `action_noise` > 0 (metres) executes the expert's position set-point plus seeded Gaussian noise of that
@@ -63,13 +63,17 @@ def run_episode(env: gym.Env, expert, seed: int, action_noise: float = 0.0) -> E
     2017): the dataset then shows how the expert answers a human pulling on a robot that lags or leads
     their intent, the states a policy's own errors lead to. Grasping and placing stay noise-free: at 1 cm
     the noise makes most grasps miss.
+
+    `settle_steps` > 0 goes on recording that many expert steps after a success (the env terminates on
+    it): otherwise every demonstration ends in motion as the goal's radius is entered, and a policy never
+    sees the expert stop at the goal.
     """
     observation, info = env.reset(seed=seed)
     expert.reset()
     rng = np.random.default_rng([seed, 1])  # its own stream: the noise never shifts the env's randomness
     episode = Episode(instruction=task_instruction(env))
-    done = False
-    while not done:
+    steps_after_success = None  # counts the settling steps once the episode succeeded
+    while True:
         action = np.asarray(expert(observation), dtype=np.float32)
         episode.frames.append(dataset_frame(observation, info, action))
         executed = action.copy()
@@ -78,6 +82,12 @@ def run_episode(env: gym.Env, expert, seed: int, action_noise: float = 0.0) -> E
         observation, _, terminated, truncated, info = env.step(executed)
         if info.get("intent_changed"):
             episode.intent_change_frames.append(len(episode.frames))
-        done = terminated or truncated
-    episode.success = bool(info["is_success"])
-    return episode
+        if steps_after_success is not None:
+            steps_after_success += 1
+            if steps_after_success >= settle_steps or truncated:
+                return episode
+        elif terminated or truncated:
+            episode.success = bool(info["is_success"])
+            if not (episode.success and settle_steps > 0):
+                return episode
+            steps_after_success = 0
