@@ -239,3 +239,23 @@ def test_a_task_named_twice_gets_twice_the_episodes_and_one_card_row(tmp_path):
     assert manifest.tasks == ["PHRIObstacle-v0", "RemoteHandover-v0"]
     card = (root / "README.md").read_text()
     assert card.count("| `lerobot_env_ur5hrc/PHRIObstacle-v0` | 2 |") == 1
+
+
+def test_settle_steps_record_the_expert_stopping_at_the_goal_after_the_success():
+    simulators = SimulatorPool(image_size=32)
+    env, expert = simulators.get("PHRIObstacle-v0", "nominal")
+    ending = run_episode(env, expert, seed=5)
+    settled = run_episode(env, expert, seed=5, settle_steps=10)
+    assert ending.success and settled.success and len(settled.frames) == len(ending.frames) + 10
+    np.testing.assert_array_equal(np.stack([f["action"] for f in ending.frames]),
+                                  np.stack([f["action"] for f in settled.frames[: len(ending.frames)]]))
+    ee = np.stack([frame["observation.state"][7:10] for frame in settled.frames])
+    speed = np.linalg.norm(np.diff(ee, axis=0), axis=1)  # m per 10 Hz step
+    assert speed[len(ending.frames) - 2] > 0.01, "the recording without settling ends in motion"
+    assert speed[-3:].max() < 0.002, "settling shows the arm at rest"
+    target = env.unwrapped.task_rules.target
+    assert np.linalg.norm(ee[-1] - target) < 0.03 and env.unwrapped.task_rules.is_success(env.unwrapped.sim)
+    simulators.close()
+    with pytest.raises(ValueError, match="settle-steps"):
+        record_module.check_config(record_module.RecordConfig(tasks=["PHRIObstacle-v0"], episodes=1, root=Path("x"),
+                                                              repo_id="a/b", settle_steps=-1))

@@ -96,3 +96,20 @@ def test_policy_and_baselines_train_on_split_json_and_the_held_out_profile_is_re
         assert "- IDAGC (HIE): all" in ratio_lines and held_out not in ratio_lines
     else:
         assert f"no episode of the held-out profile {split['held_out_profile']}" in text
+
+
+@pytest.mark.parametrize("recorded, size_change, message", [
+    ({"action_noise": 0.0, "settle_steps": 0}, {}, "action noise 0.0 m"),
+    ({"action_noise": 0.01}, {"settle_steps": 10}, "0 settle steps"),
+])
+def test_a_recording_made_with_other_settings_is_refused_not_extended(tmp_path, recorded, size_change, message):
+    from dataclasses import replace
+
+    from lerobot_policy_idagc.report import cli, sizes
+    from lerobot_policy_idagc.report.intent_data import MANIFEST
+    from lerobot_policy_idagc.report.runner import Runner
+
+    (tmp_path / "data" / MANIFEST).parent.mkdir(parents=True)
+    (tmp_path / "data" / MANIFEST).write_text(json.dumps({**recorded, "episodes": []}))
+    with pytest.raises(cli.StageFailed, match=message):
+        cli.stage_record(Runner(tmp_path), replace(sizes.SMOKE, **size_change), tmp_path)
