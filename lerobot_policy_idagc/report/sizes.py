@@ -115,6 +115,10 @@ QUICK = RunSize(
 # PHRIObstacle's 3 cm goal, reached alone after the release, gets twice the episodes of the other tasks.
 PHRI_TWICE = ("PHRIObstacle-v0", "RemoteHandover-v0", "PHRIObstacle-v0", "GuidedPlace-v0")
 
+# 1 s of the expert at rest after each success: the CPU-sized IDAGC trained without it sailed past B in
+# 6 of 12 diagnosed PHRIObstacle episodes (nominal human; no demonstration ever stopped there), with it in none.
+SETTLE_STEPS = 10
+
 # The largest run that fits a 2-core CPU in about 75 minutes (IDAGC and ACT only).
 CPU = RunSize(
     name="cpu",
@@ -137,6 +141,7 @@ CPU = RunSize(
     phri_seeds_per_profile=4,
     train_threads=2,
     record_tasks=PHRI_TWICE,
+    settle_steps=SETTLE_STEPS,
 )
 
 FULL = RunSize(
@@ -150,6 +155,7 @@ FULL = RunSize(
     video=True,
     eval_batch_size=10,
     record_tasks=PHRI_TWICE,
+    settle_steps=SETTLE_STEPS,
 )
 
 # Seconds-sized, for the report command's own test: proves every stage and file, measures nothing.
