@@ -64,8 +64,9 @@ class RunSize:
     phri_seeds_per_profile: int = 10  # closed-loop PHRIObstacle episodes per human profile and method
     phri_profiles: tuple[str, ...] = ("nominal", "hesitant", "aggressive", "oscillatory", "conflicting")
     record_seed: int = 0
-    # Recording attempts cycle through these; a task named twice gets twice the episodes. Sampling is per
-    # frame, and PHRIObstacle's episodes are the shortest (20 % of the frames at 40/40/40).
+    # Recording attempts cycle through these; a task named twice gets twice the episodes (sampling is per
+    # frame). PHRIObstacle twice (80/40/40) scored 48 / 88 / 24 % at the CPU size against 40 / 96 / 60 % at
+    # 40/40/40 (one run each, README); GuidedPlace's share of the frames fell from 53 to 42 %: each task once.
     record_tasks: tuple[str, ...] = TASKS
     # m: DART noise on the recording expert's executed set-points, so the data shows recoveries (ur5hrc-record)
     action_noise: float = 0.01
@@ -112,11 +113,9 @@ QUICK = RunSize(
     held_out_profile="nominal",  # its 18 episodes hold no hesitant one
 )
 
-# PHRIObstacle's 3 cm goal, reached alone after the release, gets twice the episodes of the other tasks.
-PHRI_TWICE = ("PHRIObstacle-v0", "RemoteHandover-v0", "PHRIObstacle-v0", "GuidedPlace-v0")
-
 # 1 s of the expert at rest after each success: the CPU-sized IDAGC trained without it sailed past B in
-# 6 of 12 diagnosed PHRIObstacle episodes (nominal human; no demonstration ever stopped there), with it in none.
+# 6 of 12 diagnosed PHRIObstacle episodes (nominal human; no demonstration ever stopped there), with it in
+# none; lerobot-eval success 48 -> 54 / 88 -> 94 / 24 -> 34 % (same recording otherwise, one run each).
 SETTLE_STEPS = 10
 
 # The largest run that fits a 2-core CPU in about 75 minutes (IDAGC and ACT only).
@@ -140,7 +139,6 @@ CPU = RunSize(
     intent_epochs=30,
     phri_seeds_per_profile=4,
     train_threads=2,
-    record_tasks=PHRI_TWICE,
     settle_steps=SETTLE_STEPS,
 )
 
@@ -154,7 +152,6 @@ FULL = RunSize(
     eval_episodes=50,
     video=True,
     eval_batch_size=10,
-    record_tasks=PHRI_TWICE,
     settle_steps=SETTLE_STEPS,
 )
 
