@@ -4,9 +4,9 @@
     ur5hrc-record --task GuidedPlace-v0 RemoteHandover-v0 PHRIObstacle-v0 --human-profile mixed ...
 
 Several tasks go into one dataset, attempt i running task i mod n with seed `--seed` + i (a task named
-twice gets twice the attempts). Only
-successful episodes are kept unless `--keep-failed`. Whatever stops the recording (Ctrl-C, an exception),
-the dataset is finalized with every finished episode; `--resume` appends to it later.
+twice gets twice the attempts). Only successful episodes are kept unless `--keep-failed`; `--settle-steps`
+goes on recording the expert for a while after each success. Whatever stops the recording (Ctrl-C, an
+exception), the dataset is finalized with every finished episode; `--resume` appends to it later.
 """
 
 import argparse
