@@ -239,6 +239,9 @@ def test_a_task_named_twice_gets_twice_the_episodes_and_one_card_row(tmp_path):
     assert manifest.tasks == ["PHRIObstacle-v0", "RemoteHandover-v0"]
     card = (root / "README.md").read_text()
     assert card.count("| `lerobot_env_ur5hrc/PHRIObstacle-v0` | 2 |") == 1
+    record_module.record(_config(root, tasks=["GuidedPlace-v0", "GuidedPlace-v0"], episodes=1, video=False,
+                                 keep_failed=True, resume=True))
+    assert RecordingManifest.read(root).tasks == ["PHRIObstacle-v0", "RemoteHandover-v0", "GuidedPlace-v0"]
 
 
 def test_settle_steps_record_the_expert_stopping_at_the_goal_after_the_success():

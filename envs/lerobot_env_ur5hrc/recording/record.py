@@ -127,6 +127,11 @@ def check_config(config: RecordConfig) -> None:
             )
 
 
+def _task_names(tasks: list[str]) -> list[str]:
+    """Task names in first-seen order, each once (a task named twice in --task is one task)."""
+    return list(dict.fromkeys(task_name(task) for task in tasks))
+
+
 def _open_dataset(config: RecordConfig, t_obs: int) -> tuple[LeRobotDataset, RecordingManifest]:
     if not config.resume:
         features = dataset_features(t_obs, config.image_size, config.video)
@@ -137,7 +142,7 @@ def _open_dataset(config: RecordConfig, t_obs: int) -> tuple[LeRobotDataset, Rec
             t_obs=t_obs,
             image_size=config.image_size,
             video=config.video,
-            tasks=list(dict.fromkeys(task_name(task) for task in config.tasks)),
+            tasks=_task_names(config.tasks),
             human_profile=config.human_profile,
             seed=config.seed,
             action_noise=config.action_noise,
@@ -152,7 +157,7 @@ def _open_dataset(config: RecordConfig, t_obs: int) -> tuple[LeRobotDataset, Rec
     if config.settle_steps != manifest.settle_steps:
         raise ValueError(f"--resume: {config.root} was recorded with --settle-steps {manifest.settle_steps}")
     dataset = LeRobotDataset.resume(config.repo_id, root=config.root)
-    manifest.tasks += [task for task in (task_name(t) for t in config.tasks) if task not in manifest.tasks]
+    manifest.tasks = _task_names(manifest.tasks + config.tasks)
     return dataset, manifest
 
 
