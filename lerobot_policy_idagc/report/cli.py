@@ -3,6 +3,7 @@
     idagc-report --quick                    # CPU-sized, ~10 min on 2 cores
     idagc-report --size cpu --ablations     # IDAGC, ACT and the three ablations on 2 cores
     idagc-report --size full --device cuda  # the GPU-sized run, same stages
+    idagc-report --size cpu --repeat-seeds 1001  # IDAGC trained with a second seed: run-to-run spread
 
 Every stage is a real CLI call (`ur5hrc-record`, `lerobot-train`,
 `lerobot-eval`) or an in-process evaluation, logged in OUT/commands.json with
@@ -19,6 +20,7 @@ import json
 import shutil
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -27,7 +29,8 @@ from tqdm.auto import tqdm
 from . import plots
 from .intent_data import episode_profiles, read_manifest, split_episodes
 from .runner import Runner, StageFailed
-from .sizes import ABLATIONS, METHODS, PAPER_ACTING_FLAGS, PAPER_ACTING_ROW, SIZES, TASKS, RunSize, slug
+from .sizes import (ABLATIONS, METHODS, PAPER_ACTING_FLAGS, PAPER_ACTING_ROW, SIZES, TASKS, TRAIN_SEED, RunSize,
+                    seed_row, slug)
 from .train_log import parse_train_log
 
 REPO_ID = "local/ur5hrc_report"
@@ -92,24 +95,25 @@ def _drop_results_of(out: Path, method: str) -> None:
 
 
 def stage_train(runner: Runner, size: RunSize, out: Path, root: Path, method: str, device: str,
-                train_episodes: list[int]) -> Path:
+                train_episodes: list[int], seed: int = TRAIN_SEED) -> Path:
     """A checkpoint trained on exactly `train_episodes`: one from an earlier run is kept only if it was."""
-    run_dir = out / "train" / slug(method)
+    row = seed_row(method, seed)
+    run_dir = out / "train" / slug(row)
     checkpoint = run_dir / "checkpoints" / "last" / "pretrained_model"
     if (checkpoint / "model.safetensors").is_file():
         trained_on = _trained_episodes(checkpoint)
         if trained_on == train_episodes:
             return checkpoint
-        runner.note(f"drop_{slug(method)}", f"retrain {method}: its checkpoint trained on episodes "
-                                            f"{trained_on or 'all'}, not split.json's train episodes", 0.0)
-    _drop_results_of(out, method)  # also an unfinished run's dir: lerobot-train wants a new one
-    runner.run(f"train_{slug(method)}", [
+        runner.note(f"drop_{slug(row)}", f"retrain {row}: its checkpoint trained on episodes "
+                                         f"{trained_on or 'all'}, not split.json's train episodes", 0.0)
+    _drop_results_of(out, row)  # also an unfinished run's dir: lerobot-train wants a new one
+    runner.run(f"train_{slug(row)}", [
         "lerobot-train", *size.train_flags(method), f"--dataset.repo_id={REPO_ID}", f"--dataset.root={root}",
         f"--dataset.episodes=[{','.join(map(str, train_episodes))}]",
         "--dataset.use_imagenet_stats=false", f"--output_dir={run_dir}", f"--steps={size.train_steps}",
         f"--batch_size={size.batch_size}", "--num_workers=0" if device == "cpu" else "--num_workers=4",
         f"--save_freq={size.train_steps}", f"--log_freq={max(1, size.train_steps // 30)}",
-        "--policy.push_to_hub=false", f"--policy.device={device}", "--wandb.enable=false", "--seed=1000",
+        "--policy.push_to_hub=false", f"--policy.device={device}", "--wandb.enable=false", f"--seed={seed}",
     ], threads=size.train_threads if device == "cpu" else None)
     return checkpoint
 
@@ -150,6 +154,10 @@ def stage_methods(runner: Runner, size: RunSize, out: Path, root: Path, split: d
         if method == INTENT_METHOD and size.eval_paper_acting:
             evaluations[PAPER_ACTING_ROW] = stage_eval(runner, size, out, checkpoints[method], PAPER_ACTING_ROW,
                                                        device, PAPER_ACTING_FLAGS)
+    for seed in size.repeat_seeds:
+        row = seed_row(INTENT_METHOD, seed)
+        checkpoints[row] = stage_train(runner, size, out, root, INTENT_METHOD, device, split["train_episodes"], seed)
+        evaluations[row] = stage_eval(runner, size, out, checkpoints[row], row, device)
     return checkpoints, evaluations
 
 
@@ -238,6 +246,23 @@ def _held_out_section(intent: dict, columns: list[str]) -> str:
             + _table(rows, columns))
 
 
+def seed_spread(results: dict, seeds: tuple[int, ...]) -> list[dict]:
+    """One row per task: IDAGC's mean over its training seeds and their range, from {row: {task: %}}."""
+    per_seed = [results[seed_row(INTENT_METHOD, s)] for s in seeds]
+    return [{"task": t.removesuffix("-v0"), "seeds": ", ".join(map(str, seeds)),
+             "mean": round(float(np.mean([r[t] for r in per_seed])), 1),
+             "min": min(r[t] for r in per_seed), "max": max(r[t] for r in per_seed)} for t in TASKS]
+
+
+def _seed_section(success: dict, size: RunSize) -> str:
+    if not size.repeat_seeds:
+        return ""
+    seeds = (TRAIN_SEED, *size.repeat_seeds)
+    return (f"IDAGC trained with {len(seeds)} seeds (`--seed` of lerobot-train; same data, steps and batch): "
+            f"success % over them. A difference between rows smaller than this range is run-to-run noise.\n\n"
+            + _table(seed_spread(success, seeds), ["task", "seeds", "mean", "min", "max"]) + "\n")
+
+
 def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, evaluations: dict, intent: dict,
                  phri: dict) -> Path:
     from lerobot_env_ur5hrc.tasks import TASKS as TASK_RULES
@@ -317,6 +342,7 @@ acting in physical interaction as the paper does, on the temporal ensemble of th
 {_table([{"method": m, **{t.removesuffix("-v0"): v for t, v in s.items()}} for m, s in success.items()],
          ["method", *(t.removesuffix("-v0") for t in TASKS)])}
 
+{_seed_section(success, size)}
 ![success](success.png)
 
 Progress: the share of a task's stages an episode reached, mean over the episodes, in % (the env's reward is
@@ -391,13 +417,28 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--device", default="cpu", help="torch device for training and evaluation")
     parser.add_argument("--ablations", action="store_true",
                         help="also train and evaluate IDAGC without HIE, force or FiLM (--size full always does)")
+    parser.add_argument("--repeat-seeds", type=_seed_list, default=None, metavar="N,N",
+                        help=f"also train IDAGC with these lerobot-train seeds (the first run's is {TRAIN_SEED}), "
+                             "each its own row, and report the spread over seeds")
     parser.add_argument("--fresh", action="store_true", help="delete the work directory first")
     return parser
+
+
+def _seed_list(text: str) -> tuple[int, ...]:
+    try:
+        return tuple(int(s) for s in text.split(",") if s.strip())
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected comma-separated integer seeds, got {text!r}") from None
 
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     size = SIZES[args.size].with_ablations() if args.ablations else SIZES[args.size]
+    if args.repeat_seeds is not None:
+        try:
+            size = replace(size, repeat_seeds=args.repeat_seeds)
+        except ValueError as err:
+            build_parser().error(str(err))
     out = args.out or Path("outputs") / f"report-{size.name}"
     if args.fresh and out.exists():
         shutil.rmtree(out)

@@ -36,6 +36,14 @@ def policy_flags(overrides: dict) -> list[str]:
 PAPER_ACTING_FLAGS = tuple(policy_flags(PAPER_ACTING))
 
 
+TRAIN_SEED = 1000  # lerobot-train --seed of every method's run
+
+
+def seed_row(method: str, seed: int) -> str:
+    """The table row of `method` trained with `seed`: its own name for TRAIN_SEED, else named after the seed."""
+    return method if seed == TRAIN_SEED else f"{method} (seed {seed})"
+
+
 def slug(method: str) -> str:
     return re.sub(r"[^a-z0-9]+", "_", method.lower()).strip("_")
 
@@ -74,8 +82,14 @@ class RunSize:
     eval_seed: int = 100_000  # evaluation seeds never overlap the recorded ones
     # Human profile whose episodes no policy or baseline trains on: Table II's generalisation slice.
     held_out_profile: str | None = "hesitant"
+    # More lerobot-train seeds of IDAGC, each its own row ("IDAGC (seed N)") on the same data: the run-to-run
+    # spread that the comparisons of Table I must exceed to mean anything.
+    repeat_seeds: tuple[int, ...] = ()
 
     def __post_init__(self):
+        if TRAIN_SEED in self.repeat_seeds or len(set(self.repeat_seeds)) != len(self.repeat_seeds):
+            raise ValueError(f"size {self.name!r}: repeat_seeds {self.repeat_seeds} must be distinct and differ "
+                             f"from the training seed {TRAIN_SEED}")
         if self.eval_episodes % self.eval_batch_size:
             raise ValueError(f"size {self.name!r}: eval_batch_size {self.eval_batch_size} must divide "
                              f"eval_episodes {self.eval_episodes} (lerobot-eval drops the remainder)")

@@ -12,6 +12,7 @@ from lerobot_policy_idagc.report.intent_data import read_manifest
 from lerobot_policy_idagc.report.train_log import parse_train_log
 
 BIN = Path(sys.executable).parent
+REPEAT_SEEDS = ["--repeat-seeds", "1001"]  # IDAGC trained a second time, with lerobot-train --seed=1001
 
 
 def test_train_log_parser_reads_counters_and_policy_metrics(tmp_path):
@@ -26,8 +27,8 @@ def test_train_log_parser_reads_counters_and_policy_metrics(tmp_path):
 def smoke_report(tmp_path_factory):
     work = tmp_path_factory.mktemp("report")
     result = subprocess.run(
-        [str(BIN / "idagc-report"), "--size", "smoke", "--out", str(work / "out"), "--report-dir", str(work / "report")],
-        capture_output=True, text=True, timeout=600,
+        [str(BIN / "idagc-report"), "--size", "smoke", "--out", str(work / "out"), "--report-dir", str(work / "report"),
+         *REPEAT_SEEDS], capture_output=True, text=True, timeout=600,
     )
     assert result.returncode == 0, result.stderr[-4000:]
     return work
@@ -50,6 +51,14 @@ def test_report_has_every_table_and_figure(smoke_report):
     assert all(p >= s for s, p in zip(success, progress))  # a success reaches every stage
     paper_rows = [line for line in success_section.splitlines() if line.startswith("| IDAGC, paper acting |")]
     assert len(paper_rows) == 2
+    seed_rows = [line for line in success_section.splitlines() if line.startswith("| IDAGC (seed 1001) |")]
+    assert len(seed_rows) == 2
+    spread = [line for line in success_section.splitlines() if re.match(r"\| \w+ \| 1000, 1001 \|", line)]
+    assert len(spread) == 3  # one per task: mean, min and max over the two seeds
+    seed_success = [float(v) for v in seed_rows[0].strip("|").split("|")[1:]]
+    for row, first, second in zip(spread, success, seed_success):
+        mean, low, high = (float(v) for v in row.strip("|").split("|")[2:])
+        assert (low, high) == (min(first, second), max(first, second)) and mean == pytest.approx((low + high) / 2)
     assert "| PHRIObstacle | past the obstacle → guided to the goal → at the goal |" in success_section
     intent_rows = [line for line in text.splitlines() if re.match(r"\| (IDAGC \(HIE\)|lstm) \| all \|", line)]
     assert len(intent_rows) == 2
@@ -68,13 +77,16 @@ def test_every_number_traces_to_a_logged_command(smoke_report):
     assert {f"eval_idagc_{t}" for t in ("PHRIObstacle-v0", "RemoteHandover-v0", "GuidedPlace-v0")} <= stages
     paper = [c["command"] for c in commands if c["stage"].startswith("eval_idagc_paper_acting_")]
     assert len(paper) == 3 and all("--policy.physical_newest_chunk=false" in c for c in paper)
+    train = {c["stage"]: c["command"] for c in commands if c["stage"].startswith("train_")}
+    assert "--seed=1000" in train["train_idagc"] and "--seed=1001" in train["train_idagc_seed_1001"]
+    assert str(out / "train" / "idagc_seed_1001") in train["train_idagc_seed_1001"]
     assert all(c["exit_code"] == 0 for c in commands)
     for c in commands:
         if "log" in c:
             assert (out / c["log"]).is_file()
     # A second run finds every stage's output and only rewrites the report.
     again = subprocess.run([str(BIN / "idagc-report"), "--size", "smoke", "--out", str(out), "--report-dir",
-                            str(smoke_report / "report")], capture_output=True, text=True, timeout=300)
+                            str(smoke_report / "report"), *REPEAT_SEEDS], capture_output=True, text=True, timeout=300)
     assert again.returncode == 0, again.stderr[-3000:]
     assert len(json.loads((out / "commands.json").read_text())) == len(commands)
 
@@ -113,3 +125,14 @@ def test_a_recording_made_with_other_settings_is_refused_not_extended(tmp_path, 
     (tmp_path / "data" / MANIFEST).write_text(json.dumps({**recorded, "episodes": []}))
     with pytest.raises(cli.StageFailed, match=message):
         cli.stage_record(Runner(tmp_path), replace(sizes.SMOKE, **size_change), tmp_path)
+
+
+@pytest.mark.parametrize("seeds, message", [("1000", "differ from the training seed"), ("1001,1001", "distinct"),
+                                            ("1001,x", "comma-separated integer seeds")])
+def test_bad_repeat_seeds_are_refused_before_any_stage_runs(tmp_path, capsys, seeds, message):
+    from lerobot_policy_idagc.report import cli
+
+    with pytest.raises(SystemExit) as exit_info:
+        cli.main(["--size", "smoke", "--out", str(tmp_path / "out"), "--repeat-seeds", seeds])
+    assert exit_info.value.code == 2 and message in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
