@@ -432,13 +432,14 @@ def _seed_list(text: str) -> tuple[int, ...]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
     size = SIZES[args.size].with_ablations() if args.ablations else SIZES[args.size]
     if args.repeat_seeds is not None:
         try:
             size = replace(size, repeat_seeds=args.repeat_seeds)
         except ValueError as err:
-            build_parser().error(str(err))
+            parser.error(str(err))
     out = args.out or Path("outputs") / f"report-{size.name}"
     if args.fresh and out.exists():
         shutil.rmtree(out)

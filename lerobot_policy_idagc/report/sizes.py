@@ -129,7 +129,8 @@ QUICK = RunSize(
 
 # 1 s of the expert at rest after each success: the CPU-sized IDAGC trained without it sailed past B in
 # 6 of 12 diagnosed PHRIObstacle episodes (nominal human; no demonstration ever stopped there), with it in
-# none; lerobot-eval success 48 -> 54 / 88 -> 94 / 24 -> 34 % (same recording otherwise, one run each).
+# none. lerobot-eval success is mixed: 48 -> 54 / 88 -> 94 / 24 -> 34 % on one recording, but 40 / 96 / 60
+# -> 24-36 / 68-70 / 44-66 % (two seeds) on another (README, CPU runs 2 and 3).
 SETTLE_STEPS = 10
 
 # The largest run that fits a 2-core CPU in about 75 minutes (IDAGC and ACT only).
