@@ -53,8 +53,9 @@ class FiLMResNetEncoder(nn.Module):
             load_local_resnet_weights(net, weights_path)
         self.stem = nn.Sequential(net.conv1, net.bn1, net.relu, net.maxpool)
         self.blocks = nn.ModuleList([*net.layer1, *net.layer2])
-        # One (gamma, beta) generator per residual block: h = (1 + gamma) * h + beta.
-        self.films = (nn.ModuleList([nn.Linear(cond_dim, 2 * block.conv2.out_channels) for block in self.blocks])
+        # One (gamma, beta) generator per residual block: h = (1 + gamma) * h + beta. Zero-initialised, so
+        # FiLM starts as the identity (the plain ResNet) and the text only steers what training finds useful.
+        self.films = (nn.ModuleList([_zero_linear(cond_dim, 2 * block.conv2.out_channels) for block in self.blocks])
                       if film else None)
         self.pool = SpatialSoftmax(self.blocks[-1].conv2.out_channels, num_keypoints)
         self.project = nn.Linear(2 * num_keypoints, out_dim)
@@ -72,6 +73,13 @@ class FiLMResNetEncoder(nn.Module):
                 gamma, beta = self.films[i](condition).chunk(2, dim=-1)  # (B, C) each
                 h = (1 + gamma[..., None, None]) * h + beta[..., None, None]
         return self.project(self.pool(h))
+
+
+def _zero_linear(in_dim: int, out_dim: int) -> nn.Linear:
+    layer = nn.Linear(in_dim, out_dim)
+    nn.init.zeros_(layer.weight)
+    nn.init.zeros_(layer.bias)
+    return layer
 
 
 def load_local_resnet_weights(net: nn.Module, weights_path: str) -> None:

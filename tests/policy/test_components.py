@@ -20,11 +20,20 @@ def _seed():
     torch.manual_seed(0)
 
 
-def test_film_changes_view_features_when_the_text_changes():
+def test_film_starts_as_identity_and_learns_to_use_the_text():
     encoder = FiLMResNetEncoder(out_dim=16, cond_dim=8, num_keypoints=4, image_resize=32).eval()
     images = torch.rand(2, 3, 64, 64)
     text_a, text_b = torch.randn(1, 8).expand(2, 8), torch.randn(1, 8).expand(2, 8)
     with torch.no_grad():
+        assert torch.equal(encoder(images, text_a), encoder(images, text_b))  # zero-initialised: no modulation
+    # One gradient step on a loss that needs the text to matter makes the features depend on it.
+    target = torch.cat([torch.zeros(2, 16), torch.ones(2, 16)])
+    loss = (encoder(torch.cat([images, images]), torch.cat([text_a, text_b])) - target).square().mean()
+    loss.backward()
+    with torch.no_grad():
+        for film in encoder.films:
+            assert film.weight.grad.abs().max() > 0
+            film.weight -= 0.1 * film.weight.grad
         a, a_again, b = encoder(images, text_a), encoder(images, text_a), encoder(images, text_b)
     assert a.shape == (2, 16)
     assert torch.equal(a, a_again)
