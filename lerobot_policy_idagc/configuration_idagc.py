@@ -68,6 +68,10 @@ class IDAGCConfig(PreTrainedConfig):
     # still predicts). Without it a PHRIObstacle policy followed the hand withdrawing after the release.
     mask_human_when_autonomous: bool = True
     use_mode_head: bool = True
+    # The mode head also reads the track token: whether the hand holds the handle is the clearest sign of physical
+    # interaction, and the force cannot tell an arm the human let go of from one that follows the human well (a
+    # PHRIObstacle policy whose head read only the encoders kept acting "physical" after the release).
+    mode_head_reads_track: bool = True
     # Training: gate the HIE input with the `intent.mode` label (teacher forcing) instead of the prediction.
     teacher_forced_mode_gating: bool = True
     # Gating mode when there is neither a mode head nor a label (e.g. a physical-interaction-only robot).
@@ -277,6 +281,11 @@ class IDAGCConfig(PreTrainedConfig):
     def uses_track_token(self) -> bool:
         """Whether the trunk gets the track token (it is part of the intent path: off without the HIE)."""
         return self.use_intent and self.use_track_token
+
+    @property
+    def mode_head_tracks(self) -> bool:
+        """Whether the mode head gets the track token besides the observation tokens."""
+        return self.use_mode_head and self.uses_track_token and self.mode_head_reads_track
 
     @property
     def intent_track_key(self) -> str:

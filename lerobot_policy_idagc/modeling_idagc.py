@@ -159,7 +159,7 @@ class IDAGCPolicy(PreTrainedPolicy):
         """(B,) predicted collaboration mode: 0 autonomous, 1 remote, 2 physical."""
         self.eval()
         tokens = self.network.encode_observation(batch)
-        logits = self.network.mode_head(tokens) if self.network.mode_head is not None else None
+        logits = self.network.mode_logits(tokens, self.network.track(batch))
         return self.network.gating_mode(logits, None, tokens.shape[0], tokens.device)
 
     @torch.no_grad()

@@ -6,9 +6,9 @@ One forward pass, as in the paper's Fig. 2:
     each view      -> FiLM ResNet-18 (conditioned on task) --> view tokens
     state          -> MLP ------------------------------------> state token
     force window   -> causal conv (+ spectrogram ResNet) -----> force token
-    [task, views, state, force] -> mode head -> mode logits
-    mode selects X (hand track, + force in physical interaction) -> HIE -> Z -> Z token
     newest hand-track sample [x - x_EE, xdot] -> linear ---------> track token
+    [task, views, state, force, track] -> mode head -> mode logits
+    mode selects X (hand track, + force in physical interaction) -> HIE -> Z -> Z token
     [task, views, state, force, Z, track, action] -> causal Transformer -> action token -> MLP -> chunk
     chunk + current pose from the state -> set-points (state-anchored actions)
     acting in physical interaction (switches): x, y, z set-points from the HIE's predicted hand
@@ -66,7 +66,7 @@ class IDAGCNetwork(nn.Module):
                       if config.use_force else None)
         num_obs_tokens = (int(config.use_language) + len(config.camera_keys) + int(config.use_state)
                           + int(config.use_force))
-        self.mode_head = (ModeHead(d, num_obs_tokens, config.head_hidden_dim, NUM_MODES)
+        self.mode_head = (ModeHead(d, num_obs_tokens + int(config.mode_head_tracks), config.head_hidden_dim, NUM_MODES)
                           if config.use_mode_head else None)
         if config.use_intent:
             self.intent = HumanIntentEncoder(
@@ -123,6 +123,16 @@ class IDAGCNetwork(nn.Module):
         past = gated_intent_input(mode, batch[cfg.intent_track_key], batch[cfg.force_key] if cfg.use_force else None)
         return self.intent_frame.past(past), self.intent_frame.anchor(past)
 
+    def mode_logits(self, obs_tokens: Tensor, track: Tensor | None) -> Tensor | None:
+        """(B, NUM_MODES) from the observation tokens (B, N_obs, D) and, where configured, the track token (B, 1, D)."""
+        if self.mode_head is None:
+            return None
+        return self.mode_head(torch.cat([obs_tokens, track], dim=1) if self.config.mode_head_tracks else obs_tokens)
+
+    def track(self, batch: dict[str, Tensor]) -> Tensor | None:
+        """The track token (B, 1, D), None without one."""
+        return None if self.track_token is None else self.track_token(self.track_token_input(batch)).unsqueeze(1)
+
     def gating_mode(self, mode_logits: Tensor | None, mode_override: Tensor | None, batch_size: int,
                     device: torch.device) -> Tensor:
         if mode_override is not None:
@@ -139,7 +149,8 @@ class IDAGCNetwork(nn.Module):
         decoded when a label is given or `decode_intent`.
         """
         obs_tokens = self.encode_observation(batch)
-        mode_logits = self.mode_head(obs_tokens) if self.mode_head is not None else None
+        track = self.track(batch)
+        mode_logits = self.mode_logits(obs_tokens, track)
         tokens = [obs_tokens]
         intent = mode = target = anchor = None
         if self.intent is not None:
@@ -149,8 +160,8 @@ class IDAGCNetwork(nn.Module):
             # The decoded trajectory feeds the reconstruction loss and the intent set-point; otherwise skip it.
             intent = self.intent(past, target, future_mask, sample=sample_z, decode=decode_intent or future is not None)
             tokens.append(self.z_token(intent.z).unsqueeze(1))
-        if self.track_token is not None:
-            tokens.append(self.track_token(self.track_token_input(batch)).unsqueeze(1))
+        if track is not None:
+            tokens.append(track)
         if mode is not None and self.config.mask_human_when_autonomous:
             human = (mode != MODE_AUTONOMOUS).view(-1, 1, 1).to(obs_tokens.dtype)
             tokens[1:] = [token * human for token in tokens[1:]]  # the Z token and the track token

@@ -148,6 +148,23 @@ def test_inference_gates_the_intent_input_with_the_predicted_mode(synthetic_data
     assert (remote.intent.z - out.intent.z).abs().max() > 1e-5, "physical and remote inputs must differ"
 
 
+@pytest.mark.parametrize("reads_track", [True, False])
+def test_mode_head_reads_where_the_hand_is_only_when_configured(synthetic_dataset_root, build_tiny_policy,
+                                                                load_training_batch, reads_track):
+    policy, pre, _, _ = build_tiny_policy(synthetic_dataset_root, mode_head_reads_track=reads_track)
+    raw, _ = load_training_batch(synthetic_dataset_root, policy.config)
+    obs = pre(_observation(raw))
+    moved = dict(obs, **{"observation.human": obs["observation.human"] + 1.0})  # the hand elsewhere, all else equal
+    network = policy.network.eval()
+    with torch.no_grad():
+        tokens, tokens_moved = network.encode_observation(obs), network.encode_observation(moved)
+        torch.testing.assert_close(tokens, tokens_moved, rtol=0, atol=0)  # the encoders do not see the hand
+        logits = network.mode_logits(tokens, network.track(obs))
+        logits_moved = network.mode_logits(tokens_moved, network.track(moved))
+    assert logits.shape == (2, 3)
+    assert ((logits - logits_moved).abs().max() > 1e-6) == reads_track
+
+
 def test_training_gates_with_the_mode_label(synthetic_dataset_root, build_tiny_policy, load_training_batch):
     policy, pre, _, _ = build_tiny_policy(synthetic_dataset_root, dropout=0.0)
     batch = pre(load_training_batch(synthetic_dataset_root, policy.config)[0])
