@@ -129,8 +129,9 @@ QUICK = RunSize(
 
 # 1 s of the expert at rest after each success: the CPU-sized IDAGC trained without it sailed past B in
 # 6 of 12 diagnosed PHRIObstacle episodes (nominal human; no demonstration ever stopped there), with it in
-# none. lerobot-eval success is mixed: 48 -> 54 / 88 -> 94 / 24 -> 34 % on one recording, but 40 / 96 / 60
-# -> 24-36 / 68-70 / 44-66 % (two seeds) on another (README, CPU runs 2 and 3).
+# none. lerobot-eval success is mixed: 48 -> 54 / 88 -> 94 / 24 -> 34 % on one recording, 40 / 96 / 60
+# -> 24-36 / 68-70 / 44-66 % (two seeds) on another, where zero-init FiLM then scored 32-50 / 66-96 / 38-52 %
+# (README, CPU runs 2-4): within the spread of training seeds.
 SETTLE_STEPS = 10
 
 # The largest run that fits a 2-core CPU in about 75 minutes (IDAGC and ACT only).
