@@ -70,7 +70,8 @@ class IDAGCConfig(PreTrainedConfig):
     use_mode_head: bool = True
     # The mode head also reads the track token: whether the hand holds the handle is the clearest sign of physical
     # interaction, and the force cannot tell an arm the human let go of from one that follows the human well (a
-    # PHRIObstacle policy whose head read only the encoders kept acting "physical" after the release).
+    # PHRIObstacle policy whose head read only the encoders kept acting "physical" after the release). Measured at
+    # the CPU size: GuidedPlace 76 / 86 % vs 38 / 52 % without it, same two seeds (README, fourth CPU run).
     mode_head_reads_track: bool = True
     # Training: gate the HIE input with the `intent.mode` label (teacher forcing) instead of the prediction.
     teacher_forced_mode_gating: bool = True
