@@ -86,6 +86,9 @@ class IDAGCConfig(PreTrainedConfig):
     # Vision: ResNet-18 stem + layer1 + layer2, FiLM after each residual block, GroupNorm,
     # spatial softmax; one encoder shared by all views.
     image_resize: int | None = None  # square side to resize views to; None keeps the dataset's size
+    # Training only: each view shifted by up to this many pixels (edge-padded random crop, DrQ-v2 / BAKU).
+    # 0 = off.
+    image_shift_pad: int = 4
     use_film: bool = True  # FiLM-condition the views on the task (false: the BAKU-less ablation)
     vision_norm_groups: int = 16
     spatial_softmax_keypoints: int = 32
@@ -182,6 +185,8 @@ class IDAGCConfig(PreTrainedConfig):
             raise ValueError(
                 f"default_mode must be 0 (autonomous), 1 (remote) or 2 (physical), got {self.default_mode}."
             )
+        if self.image_shift_pad < 0:
+            raise ValueError(f"image_shift_pad must be >= 0 pixels, got {self.image_shift_pad}.")
         if self.dim_model % self.n_heads or self.intent_dim % self.intent_heads:
             raise ValueError("dim_model and intent_dim must be divisible by their number of heads.")
         if self.intent_patch_size < 1 or self.obs_window % self.intent_patch_size or \

@@ -28,6 +28,7 @@ from .encoders.language import TextEncoder
 from .encoders.state import StateEncoder
 from .encoders.vision import FiLMResNetEncoder
 from .heads import ActionHead, ModeHead
+from .image_augment import random_shift
 from .intent import HumanIntentEncoder, IntentOutput
 from .intent_frame import IntentFrame
 from .mode_gating import gated_intent_input
@@ -109,8 +110,11 @@ class IDAGCNetwork(nn.Module):
             tokens.append(task)
         images = torch.stack([batch[key] for key in cfg.camera_keys], dim=1)  # (B, V, 3, H, W)
         b, v = images.shape[:2]
+        images = images.flatten(0, 1)
+        if self.training:
+            images = random_shift(images, cfg.image_shift_pad)
         condition = None if task is None else task.repeat_interleave(v, dim=0)
-        tokens.extend(self.vision(images.flatten(0, 1), condition).view(b, v, -1).unbind(1))
+        tokens.extend(self.vision(images, condition).view(b, v, -1).unbind(1))
         if self.state is not None:
             tokens.append(self.state(batch[cfg.state_key]))
         if self.force is not None:

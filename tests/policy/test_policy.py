@@ -205,6 +205,7 @@ def test_physical_interaction_set_points_follow_the_predicted_hand(synthetic_dat
                                                                    load_training_batch):
     policy, pre, post, _ = build_tiny_policy(synthetic_dataset_root, intent_setpoint_lookahead_s=0.15,
                                              physical_compliance_stiffness=None)
+    policy.eval()  # as lerobot-eval acts: no training-time image shifts
     raw, _ = load_training_batch(synthetic_dataset_root, policy.config)
     obs = _observation(raw, 3)
     with torch.no_grad():
@@ -265,6 +266,7 @@ def test_compliance_moves_physical_set_points_by_the_push(synthetic_dataset_root
                                                           load_training_batch):
     policy, pre, post, _ = build_tiny_policy(synthetic_dataset_root, physical_compliance_stiffness=100.0,
                                              intent_setpoint_lookahead_s=None)
+    policy.eval()  # as lerobot-eval acts: no training-time image shifts
     raw, _ = load_training_batch(synthetic_dataset_root, policy.config)
     batch = pre(_observation(raw, 3))
     with torch.no_grad():
