@@ -87,8 +87,9 @@ class IDAGCConfig(PreTrainedConfig):
     # spatial softmax; one encoder shared by all views.
     image_resize: int | None = None  # square side to resize views to; None keeps the dataset's size
     # Training only: each view shifted by up to this many pixels (edge-padded random crop, DrQ-v2 / BAKU).
-    # 0 = off.
-    image_shift_pad: int = 4
+    # Off by default: at the CPU size (2400 steps) 4 px scored 36 / 72 / 62 and 30 / 100 / 74 % against
+    # 38 / 80 / 76 and 38 / 92 / 86 % without (seeds 1000 / 1001, README fifth CPU run).
+    image_shift_pad: int = 0
     use_film: bool = True  # FiLM-condition the views on the task (false: the BAKU-less ablation)
     vision_norm_groups: int = 16
     spatial_softmax_keypoints: int = 32
