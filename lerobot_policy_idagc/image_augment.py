@@ -1,9 +1,9 @@
 """Random-shift image augmentation for training (DrQ-v2, Yarats et al. 2021; BAKU trains with it too).
 
 Each view is padded by `pad` pixels (edge replicated) and cropped back to its size at a random
-integer offset. With fixed cameras and a few hundred demonstrations the encoder otherwise keys on
-absolute pixel positions; shifting forces the spatial relations (gripper to target) that the
-anchored, relative actions need.
+integer offset, so the encoder cannot key on absolute pixel positions of fixed cameras, only on
+spatial relations (gripper to target). Off by default: no gain measured at the CPU size
+(`IDAGCConfig.image_shift_pad`).
 """
 
 import torch
