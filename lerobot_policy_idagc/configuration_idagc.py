@@ -55,6 +55,8 @@ class IDAGCConfig(PreTrainedConfig):
     future_key: str = "intent.future"
     future_mask_key: str = "intent.future_mask"
     mode_key: str = "intent.mode"
+    goal_key: str = "intent.goal"
+    goal_mask_key: str = "intent.goal_mask"
     use_state: bool = True
     use_force: bool = True
     use_language: bool = True
@@ -158,6 +160,10 @@ class IDAGCConfig(PreTrainedConfig):
     beta: float = 1.0
     gamma: float = 1.0
     mode_weight: float = 1.0
+    # Auxiliary goal loss (training only; 0 = no goal head): an MLP on the view and state tokens predicts the
+    # `intent.goal` label (the marked goal, the named object, the slot) relative to the EE, so the vision
+    # encoder must localise what the robot finishes to alone. Needs x, y, z state anchors.
+    goal_weight: float = 0.0
 
     # Training preset.
     optimizer_lr: float = 1e-4
@@ -165,7 +171,8 @@ class IDAGCConfig(PreTrainedConfig):
 
     def __post_init__(self):
         super().__post_init__()
-        keep_keys_through_processors([self.future_key, self.future_mask_key, self.mode_key])
+        keep_keys_through_processors([self.future_key, self.future_mask_key, self.mode_key, self.goal_key,
+                                      self.goal_mask_key])
         if self.n_obs_steps != 1:
             raise ValueError(
                 "IDAGC takes one observation step (history lives in the 100 Hz windows); "
@@ -186,6 +193,11 @@ class IDAGCConfig(PreTrainedConfig):
             raise ValueError(
                 f"default_mode must be 0 (autonomous), 1 (remote) or 2 (physical), got {self.default_mode}."
             )
+        if self.goal_weight < 0:
+            raise ValueError(f"goal_weight must be >= 0, got {self.goal_weight}.")
+        if self.goal_weight > 0 and (not self.use_state or len(self.action_anchor_state_indices) < 3):
+            raise ValueError("The goal head (goal_weight > 0) predicts the goal relative to the EE: it needs "
+                             "use_state=true and x, y, z action_anchor_state_indices, or pass --policy.goal_weight=0.")
         if self.image_shift_pad < 0:
             raise ValueError(f"image_shift_pad must be >= 0 pixels, got {self.image_shift_pad}.")
         if self.dim_model % self.n_heads or self.intent_dim % self.intent_heads:

@@ -1,4 +1,4 @@
-"""Output heads: the MLP action head (BAKU) and the collaboration-mode classifier."""
+"""Output heads: the MLP action head (BAKU), the collaboration-mode classifier, the auxiliary goal head."""
 
 from torch import Tensor, nn
 
@@ -27,6 +27,21 @@ class ModeHead(nn.Module):
         super().__init__()
         self.mlp = nn.Sequential(nn.Flatten(), nn.Linear(num_tokens * dim, hidden), nn.GELU(),
                                  nn.Linear(hidden, num_modes))
+
+    def forward(self, tokens: Tensor) -> Tensor:
+        return self.mlp(tokens)
+
+
+class GoalHead(nn.Module):
+    """View and state tokens (B, N, D) -> the scene goal relative to the EE (B, 3), a training-only target.
+
+    It reads the encoder tokens, so its loss reaches the vision encoder directly: the views must show
+    where the goal is, not only what the trunk happens to need of them.
+    """
+
+    def __init__(self, dim: int, num_tokens: int, hidden: int):
+        super().__init__()
+        self.mlp = nn.Sequential(nn.Flatten(), nn.Linear(num_tokens * dim, hidden), nn.GELU(), nn.Linear(hidden, 3))
 
     def forward(self, tokens: Tensor) -> Tensor:
         return self.mlp(tokens)

@@ -14,7 +14,7 @@ from torch import Tensor
 from .configuration_idagc import MODE_PHYSICAL, IDAGCConfig
 from .ensembling import TemporalEnsembler
 from .model_card import idagc_model_card
-from .network import IDAGCNetwork
+from .network import GOAL_POSITION_UNIT, IDAGCNetwork
 
 logger = logging.getLogger(__name__)
 
@@ -22,7 +22,8 @@ logger = logging.getLogger(__name__)
 class IDAGCPolicy(PreTrainedPolicy):
     """Intent-driven adaptive generalized collaboration policy (IDAGC).
 
-    Loss = alpha * KL(q(Z|X,Y) || p(Z|X)) + beta * recon(Y) + gamma * BC + mode_weight * CE(mode).
+    Loss = alpha * KL(q(Z|X,Y) || p(Z|X)) + beta * recon(Y) + gamma * BC + mode_weight * CE(mode)
+    (+ goal_weight * the auxiliary goal error, where configured).
     The intent label Y reaches the network in metres and m/s; the network's IntentFrame
     (buffers saved with the policy) maps it to the HIE's anchored units, and
     `predict_intent` maps samples back to metres and m/s.
@@ -118,9 +119,26 @@ class IDAGCPolicy(PreTrainedPolicy):
             info.update(mode_ce=ce.mean().item(),
                         mode_acc=(out.mode_logits.argmax(-1) == mode).float().mean().item())
 
+        if out.goal is not None:
+            per_sample = per_sample + self._goal_loss(out.goal, batch, info)
+
         loss = per_sample if reduction == "none" else per_sample.mean()
         info["loss"] = per_sample.mean().item()
         return loss, info
+
+    def _goal_loss(self, predicted: Tensor, batch: dict[str, Tensor], info: dict) -> Tensor:
+        """goal_weight * squared goal error (B,), zero where the frame has no goal label."""
+        cfg = self.config
+        if cfg.goal_key not in batch:
+            self._warn_once("goal", f"IDAGC: no '{cfg.goal_key}' label in the batch: the goal loss is off.")
+            return predicted.new_zeros(predicted.shape[0])
+        target = self.network.goal_target(batch[cfg.goal_key].float(), batch)
+        mask = batch.get(cfg.goal_mask_key)
+        mask = predicted.new_ones(predicted.shape[0]) if mask is None else mask.float().reshape(-1)
+        sq = F.mse_loss(predicted, target, reduction="none").mean(-1)  # (B,)
+        error = (predicted - target).norm(dim=-1) * GOAL_POSITION_UNIT * 1000  # mm
+        info["goal_mm"] = ((error * mask).sum() / mask.sum().clamp_min(1)).item()
+        return cfg.goal_weight * sq * mask
 
     @torch.inference_mode()
     def predict_action_chunk(self, batch: dict[str, Tensor], **kwargs) -> Tensor:

@@ -8,6 +8,7 @@ One forward pass, as in the paper's Fig. 2:
     force window   -> causal conv (+ spectrogram ResNet) -----> force token
     newest hand-track sample [x - x_EE, xdot] -> linear ---------> track token
     [task, views, state, force, track] -> mode head -> mode logits
+    [views, state] -> goal head -> scene goal relative to the EE (training-only auxiliary target)
     mode selects X (hand track, + force in physical interaction) -> HIE -> Z -> Z token
     [task, views, state, force, Z, track, action] -> causal Transformer -> action token -> MLP -> chunk
     chunk + current pose from the state -> set-points (state-anchored actions)
@@ -27,7 +28,7 @@ from .encoders.force import ForceEncoder
 from .encoders.language import TextEncoder
 from .encoders.state import StateEncoder
 from .encoders.vision import FiLMResNetEncoder
-from .heads import ActionHead, ModeHead
+from .heads import ActionHead, GoalHead, ModeHead
 from .image_augment import random_shift
 from .intent import HumanIntentEncoder, IntentOutput
 from .intent_frame import IntentFrame
@@ -38,6 +39,7 @@ from .trunk import CausalTransformer
 TASK_EMBEDDING_KEY = "observation.language.embedding"
 # Metres per unit of the track token's hand-to-EE position (the hand is within about a metre of the EE).
 TRACK_POSITION_UNIT = 0.1
+GOAL_POSITION_UNIT = 0.1  # metres per unit of the goal head's output
 
 
 @dataclass
@@ -49,6 +51,7 @@ class NetworkOutput:
     intent: IntentOutput | None
     intent_target: Tensor | None = None  # (B, T_fut, 6) the label in the intent frame, when one was given
     intent_anchor: Tensor | None = None  # (B, 6) the newest track sample the intent frame is relative to
+    goal: Tensor | None = None  # (B, 3) the goal head's scene goal relative to the EE, in GOAL_POSITION_UNIT
 
 
 class IDAGCNetwork(nn.Module):
@@ -85,6 +88,10 @@ class IDAGCNetwork(nn.Module):
             self.intent = self.intent_frame = None
         # Z is translation invariant (intent frame): where the hand is, relative to the EE, comes in its own token.
         self.track_token = nn.Linear(6, d) if config.uses_track_token else None
+        # Views and state are consecutive observation tokens: [task?, views..., state, force?].
+        self.goal_tokens = slice(int(config.use_language), int(config.use_language) + len(config.camera_keys) + 1)
+        self.goal_head = (GoalHead(d, len(config.camera_keys) + 1, config.head_hidden_dim)
+                          if config.goal_weight > 0 else None)
         self.action_token = nn.Parameter(torch.randn(1, 1, d) * 0.02)
         self.trunk = CausalTransformer(d, config.n_heads, config.n_layers, config.dim_feedforward, config.dropout,
                                        max_tokens=num_obs_tokens + int(config.use_intent) + int(config.uses_track_token)
@@ -173,7 +180,13 @@ class IDAGCNetwork(nn.Module):
         features = self.trunk(torch.cat(tokens, dim=1))
         head = self.action_head(features[:, -1])
         actions = head if self.action_anchor is None else self.action_anchor(head, batch[self.config.state_key])
-        return NetworkOutput(actions, head, mode_logits, mode, intent, target, anchor)
+        goal = None if self.goal_head is None or not self.training else self.goal_head(obs_tokens[:, self.goal_tokens])
+        return NetworkOutput(actions, head, mode_logits, mode, intent, target, anchor, goal)
+
+    def goal_target(self, goal: Tensor, batch: dict[str, Tensor]) -> Tensor:
+        """The goal label (B, 3) in metres, base frame -> the goal head's units (relative to the EE)."""
+        ee = self.action_anchor.pose(batch[self.config.state_key])[:, :3]
+        return (goal - ee) / GOAL_POSITION_UNIT
 
     def track_token_input(self, batch: dict[str, Tensor]) -> Tensor:
         """(B, 6): the newest hand sample, its position relative to the EE in units of TRACK_POSITION_UNIT

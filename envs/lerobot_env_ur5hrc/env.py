@@ -151,6 +151,7 @@ class UR5HRCEnv(gym.Env):
     def _info(self, intent_changed: bool, success: bool = False) -> dict:
         sim, human = self.sim, self._task.human
         trace = sim.tick_trace.astype(np.float32)  # the step's controller ticks (NaN after reset)
+        goal = self._task.scene_goal(sim)
         return {
             "is_success": bool(success),
             "stages_reached": int(self._stages_reached),
@@ -161,6 +162,7 @@ class UR5HRCEnv(gym.Env):
             "ee_vel": sim.ee_vel.astype(np.float32),
             "hand_pos": human.hand_pos.astype(np.float32),
             "human_goal": human.goal.astype(np.float32),
+            "scene_goal": np.full(3, np.nan, np.float32) if goal is None else np.asarray(goal, np.float32),
             "intent_changed": bool(intent_changed),
             "contact_obstacle": bool(sim.contact_obstacle),
             "time": float(sim.data.time),

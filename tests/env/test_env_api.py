@@ -9,7 +9,7 @@ from lerobot_env_ur5hrc import UR5HRCEnv
 from lerobot_env_ur5hrc.tasks import MODE_PHYSICAL
 
 TASK_NAMES = ("PHRIObstacle", "RemoteHandover", "GuidedPlace")
-INFO_KEYS = {"is_success", "mode", "f_h", "f_r", "ee_pos", "ee_vel", "hand_pos", "human_goal",
+INFO_KEYS = {"is_success", "mode", "f_h", "f_r", "ee_pos", "ee_vel", "hand_pos", "human_goal", "scene_goal",
              "intent_changed", "contact_obstacle"}
 
 
@@ -62,7 +62,7 @@ def test_observation_and_info_follow_the_data_contract(task, make_env):
     step = np.diff(obs["motion"][:, :3], axis=0)
     mean_velocity = 0.5 * (obs["motion"][1:, 3:] + obs["motion"][:-1, 3:])
     np.testing.assert_allclose(step, mean_velocity * 0.01, atol=6e-4)
-    for key in ("f_h", "f_r", "ee_pos", "ee_vel", "hand_pos", "human_goal"):
+    for key in ("f_h", "f_r", "ee_pos", "ee_vel", "hand_pos", "human_goal", "scene_goal"):
         assert info[key].shape == (3,)
 
 

@@ -23,8 +23,9 @@ def test_tiny_idagc_overfits_a_tiny_recording(recorded_dataset, build_tiny_polic
     """The simulator's recording, all three modes in the batch; free bits off so the loss can fall to ~0."""
     repo_id, root = recorded_dataset
     torch.manual_seed(0)
-    policy, pre, _, _ = build_tiny_policy(root, repo_id=repo_id, kl_free_bits=0.0)
+    policy, pre, _, _ = build_tiny_policy(root, repo_id=repo_id, kl_free_bits=0.0, goal_weight=1.0)
     batch = pre(load_training_batch(root, policy.config, repo_id=repo_id)[0])
+    assert batch["intent.goal_mask"].sum() > 0  # the label survives LeRobot's processor
     optimizer = torch.optim.AdamW(policy.get_optim_params(), lr=2e-3)
     policy.train()
     history = []
@@ -35,11 +36,12 @@ def test_tiny_idagc_overfits_a_tiny_recording(recorded_dataset, build_tiny_polic
         optimizer.step()
         history.append(info)
     first, last = history[0], history[-1]
-    assert {"bc", "kl", "recon", "mode_ce", "mode_acc", "loss"} <= set(last)
+    assert {"bc", "kl", "recon", "mode_ce", "mode_acc", "goal_mm", "loss"} <= set(last)
     assert last["loss"] < first["loss"] / 10, (first, last)
     # The HIE starts at the constant-velocity extrapolation (zero residual), already a fair guess.
     assert last["bc"] < first["bc"] / 10 and last["recon"] < first["recon"] / 5
     assert last["mode_acc"] == 1.0
+    assert last["goal_mm"] < first["goal_mm"] / 5, (first["goal_mm"], last["goal_mm"])
 
 
 def test_save_then_load_gives_bit_identical_actions(synthetic_dataset_root, build_tiny_policy,

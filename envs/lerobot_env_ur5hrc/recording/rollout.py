@@ -10,7 +10,7 @@ import gymnasium as gym
 import numpy as np
 
 from ..tasks.base import MODE_PHYSICAL
-from .features import CAMERA_KEYS, MODE_KEY, MODE_NAMES
+from .features import CAMERA_KEYS, GOAL_KEY, GOAL_MASK_KEY, MODE_KEY, MODE_NAMES
 
 
 @dataclass
@@ -52,6 +52,10 @@ def dataset_frame(observation: dict, info: dict, action: np.ndarray) -> dict:
         frame[f"observation.{name}"] = np.array(observation[name], dtype=np.float32)
     frame["action"] = np.array(action, dtype=np.float32)
     frame[MODE_KEY] = np.array([collaboration_mode(info)], dtype=np.int64)
+    goal = np.asarray(info.get("scene_goal", np.full(3, np.nan)), dtype=np.float32)
+    known = bool(np.isfinite(goal).all())
+    frame[GOAL_KEY] = goal if known else np.zeros(3, np.float32)
+    frame[GOAL_MASK_KEY] = np.array([float(known)], dtype=np.float32)
     return frame
 
 

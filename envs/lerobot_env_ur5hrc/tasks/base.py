@@ -79,6 +79,11 @@ class Task:
         """How many of `stages` before success hold now (the env keeps the episode's best)."""
         raise NotImplementedError
 
+    def scene_goal(self, sim: UR5Sim) -> np.ndarray | None:
+        """Where the current phase takes the TCP, when the cameras show it (a training label, never an
+        observation); None when the goal is not in view or the human's hand is the goal."""
+        return None
+
     # ---- shared helpers ----
     def start_arm(self, sim: UR5Sim, rng: np.random.Generator, tcp: np.ndarray, human: ScriptedHuman) -> None:
         q = sim.solve_ik(tcp, np.zeros(3), Q_SEED)

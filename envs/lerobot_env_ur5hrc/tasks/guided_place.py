@@ -73,6 +73,13 @@ class GuidedPlace(Task):
                 human.move_to(HAND_REST)
                 self.phase, self.mode = "place", MODE_AUTONOMOUS
 
+    def scene_goal(self, sim: UR5Sim) -> np.ndarray | None:
+        # The named object until it is held; the right slot once the human lets go above it (the wrist
+        # camera sees it then). In between the human's hand leads.
+        if self.phase == "bring" and sim.held_object != self.target.name:
+            return sim.object_pos(self.target.name)
+        return self.slots[self.right_slot] if self.phase == "place" else None
+
     def is_success(self, sim: UR5Sim) -> bool:
         if self.phase != "place" or sim.held_object is not None:
             return False

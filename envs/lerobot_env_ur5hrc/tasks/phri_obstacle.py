@@ -96,6 +96,9 @@ class PHRIObstacle(Task):
                 self.released = True
                 self.mode = MODE_AUTONOMOUS
 
+    def scene_goal(self, sim: UR5Sim) -> np.ndarray:
+        return self.target  # B, marked in the scene from the start
+
     def is_success(self, sim: UR5Sim) -> bool:
         return self.released and not sim.contact_obstacle and np.linalg.norm(sim.ee_pos - self.target) < SUCCESS_RADIUS
 

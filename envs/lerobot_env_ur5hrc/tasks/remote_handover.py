@@ -56,6 +56,10 @@ class RemoteHandover(Task):
             self.handover_place = self.new_place
             self.new_place = self.redirect_at = None
 
+    def scene_goal(self, sim: UR5Sim) -> np.ndarray | None:
+        # The named object until the robot holds it; then the hand is the goal (its track is an input).
+        return None if sim.held_object == self.target.name else sim.object_pos(self.target.name)
+
     def is_success(self, sim: UR5Sim) -> bool:
         return self.handed_over(sim, self.target)
 
