@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 from lerobot.configs import NormalizationMode, PreTrainedConfig
 from lerobot.configs.types import FeatureType
 from lerobot.optim import AdamWConfig
+from lerobot.optim.schedulers import CosineAnnealingWithWarmupSchedulerConfig
 
 from .label_passthrough import keep_keys_through_processors
 
@@ -168,6 +169,9 @@ class IDAGCConfig(PreTrainedConfig):
     # Training preset.
     optimizer_lr: float = 1e-4
     optimizer_weight_decay: float = 1e-4
+    # Learning rate: linear warmup over this many steps, then cosine annealing to 0 at the last of
+    # lerobot-train's --steps, so training ends on a settled iterate. None: constant.
+    cosine_lr_warmup_steps: int | None = None
 
     def __post_init__(self):
         super().__post_init__()
@@ -193,6 +197,8 @@ class IDAGCConfig(PreTrainedConfig):
             raise ValueError(
                 f"default_mode must be 0 (autonomous), 1 (remote) or 2 (physical), got {self.default_mode}."
             )
+        if self.cosine_lr_warmup_steps is not None and self.cosine_lr_warmup_steps < 0:
+            raise ValueError(f"cosine_lr_warmup_steps must be >= 0 or null, got {self.cosine_lr_warmup_steps}.")
         if self.goal_weight < 0:
             raise ValueError(f"goal_weight must be >= 0, got {self.goal_weight}.")
         if self.goal_weight > 0 and (not self.use_state or len(self.action_anchor_state_indices) < 3):
@@ -213,8 +219,10 @@ class IDAGCConfig(PreTrainedConfig):
     def get_optimizer_preset(self) -> AdamWConfig:
         return AdamWConfig(lr=self.optimizer_lr, weight_decay=self.optimizer_weight_decay)
 
-    def get_scheduler_preset(self) -> None:
-        return None
+    def get_scheduler_preset(self) -> CosineAnnealingWithWarmupSchedulerConfig | None:
+        if self.cosine_lr_warmup_steps is None:
+            return None
+        return CosineAnnealingWithWarmupSchedulerConfig(num_warmup_steps=self.cosine_lr_warmup_steps)
 
     def _require(self, key: str, switch: str) -> None:
         if key not in self.input_features:
