@@ -356,3 +356,43 @@ def test_the_track_token_reads_the_hand_relative_to_the_end_effector(synthetic_d
     torch.testing.assert_close(network.track_token_input(moved), network.track_token_input(obs), rtol=0, atol=1e-4)
     hand_only = dict(moved, **{"observation.state": obs["observation.state"]})
     assert (network.track_token_input(hand_only) - network.track_token_input(obs))[:, :3].abs().min() > 0.1
+
+
+def test_bad_goal_and_schedule_settings_are_errors_naming_the_fix():
+    from lerobot_policy_idagc import IDAGCConfig
+
+    with pytest.raises(ValueError, match="goal head.*--policy.goal_weight=0"):
+        IDAGCConfig(goal_weight=1.0, action_anchor_state_indices=[], action_offset_scales=[])
+    with pytest.raises(ValueError, match="goal_weight must be >= 0"):
+        IDAGCConfig(goal_weight=-1.0)
+    with pytest.raises(ValueError, match="cosine_lr_warmup_steps"):
+        IDAGCConfig(cosine_lr_warmup_steps=-5)
+
+
+def test_cosine_schedule_warms_up_then_anneals_to_zero_at_the_last_step():
+    from lerobot_policy_idagc import IDAGCConfig
+
+    assert IDAGCConfig(cosine_lr_warmup_steps=None).get_scheduler_preset() is None
+    optimizer = torch.optim.AdamW([torch.nn.Parameter(torch.zeros(1))], lr=3e-4)
+    scheduler = IDAGCConfig(cosine_lr_warmup_steps=10).get_scheduler_preset().build(optimizer, num_training_steps=100)
+    lrs = []
+    for _ in range(100):
+        lrs.append(optimizer.param_groups[0]["lr"])
+        optimizer.step()
+        scheduler.step()
+    assert lrs[0] == 0 and lrs[5] == pytest.approx(1.5e-4) and lrs[10] == pytest.approx(3e-4)
+    assert all(a >= b for a, b in zip(lrs[10:], lrs[11:])) and lrs[-1] < 1e-6
+
+
+def test_the_goal_head_trains_only_where_the_goal_is_labelled(recorded_dataset, build_tiny_policy, load_training_batch):
+    repo_id, root = recorded_dataset
+    policy, pre, _, _ = build_tiny_policy(root, repo_id=repo_id, goal_weight=1.0)
+    batch = pre(load_training_batch(root, policy.config, batch_size=16, repo_id=repo_id)[0])
+    policy.train()
+    losses = {}
+    for name, mask in (("labelled", batch["intent.goal_mask"]), ("unlabelled", torch.zeros_like(batch["intent.goal_mask"]))):
+        torch.manual_seed(0)
+        losses[name] = policy.forward({**batch, "intent.goal_mask": mask})[0].item()
+    assert losses["labelled"] > losses["unlabelled"]
+    policy.eval()
+    assert policy.network(batch, sample_z=False).goal is None  # acting never pays for the goal head
