@@ -1,4 +1,4 @@
-"""Output heads: the MLP action head (BAKU), the collaboration-mode classifier, the auxiliary goal head."""
+"""Output heads: the MLP action head (BAKU), and the token head of the mode classifier and the auxiliary goal."""
 
 from torch import Tensor, nn
 
@@ -16,32 +16,18 @@ class ActionHead(nn.Module):
         return self.mlp(feature).view(-1, self.chunk_size, self.action_dim)
 
 
-class ModeHead(nn.Module):
-    """Observation tokens (B, N, D) -> mode logits (B, num_modes).
+class TokenHead(nn.Module):
+    """Encoder tokens (B, N, D) -> MLP -> (B, out_dim): the mode logits, or the auxiliary goal.
 
-    It reads the encoder tokens, not the trunk output, because its decision gates the
-    intent encoder whose latent Z is itself a trunk input.
+    Both read the encoder tokens, not the trunk output: the mode decision gates the intent encoder whose
+    latent Z is itself a trunk input, and the goal loss must reach the vision encoder directly, so the
+    views show where the goal is, not only what the trunk happens to need of them.
     """
 
-    def __init__(self, dim: int, num_tokens: int, hidden: int, num_modes: int):
+    def __init__(self, dim: int, num_tokens: int, hidden: int, out_dim: int):
         super().__init__()
         self.mlp = nn.Sequential(nn.Flatten(), nn.Linear(num_tokens * dim, hidden), nn.GELU(),
-                                 nn.Linear(hidden, num_modes))
-
-    def forward(self, tokens: Tensor) -> Tensor:
-        return self.mlp(tokens)
-
-
-class GoalHead(nn.Module):
-    """View and state tokens (B, N, D) -> the scene goal relative to the EE (B, 3), a training-only target.
-
-    It reads the encoder tokens, so its loss reaches the vision encoder directly: the views must show
-    where the goal is, not only what the trunk happens to need of them.
-    """
-
-    def __init__(self, dim: int, num_tokens: int, hidden: int):
-        super().__init__()
-        self.mlp = nn.Sequential(nn.Flatten(), nn.Linear(num_tokens * dim, hidden), nn.GELU(), nn.Linear(hidden, 3))
+                                 nn.Linear(hidden, out_dim))
 
     def forward(self, tokens: Tensor) -> Tensor:
         return self.mlp(tokens)

@@ -28,7 +28,7 @@ from .encoders.force import ForceEncoder
 from .encoders.language import TextEncoder
 from .encoders.state import StateEncoder
 from .encoders.vision import FiLMResNetEncoder
-from .heads import ActionHead, GoalHead, ModeHead
+from .heads import ActionHead, TokenHead
 from .image_augment import random_shift
 from .intent import HumanIntentEncoder, IntentOutput
 from .intent_frame import IntentFrame
@@ -70,7 +70,7 @@ class IDAGCNetwork(nn.Module):
                       if config.use_force else None)
         num_obs_tokens = (int(config.use_language) + len(config.camera_keys) + int(config.use_state)
                           + int(config.use_force))
-        self.mode_head = (ModeHead(d, num_obs_tokens + int(config.mode_head_tracks), config.head_hidden_dim, NUM_MODES)
+        self.mode_head = (TokenHead(d, num_obs_tokens + int(config.mode_head_tracks), config.head_hidden_dim, NUM_MODES)
                           if config.use_mode_head else None)
         if config.use_intent:
             self.intent = HumanIntentEncoder(
@@ -90,7 +90,7 @@ class IDAGCNetwork(nn.Module):
         self.track_token = nn.Linear(6, d) if config.uses_track_token else None
         # Views and state are consecutive observation tokens: [task?, views..., state, force?].
         self.goal_tokens = slice(int(config.use_language), int(config.use_language) + len(config.camera_keys) + 1)
-        self.goal_head = (GoalHead(d, len(config.camera_keys) + 1, config.head_hidden_dim)
+        self.goal_head = (TokenHead(d, len(config.camera_keys) + 1, config.head_hidden_dim, 3)
                           if config.goal_weight > 0 else None)
         self.action_token = nn.Parameter(torch.randn(1, 1, d) * 0.02)
         self.trunk = CausalTransformer(d, config.n_heads, config.n_layers, config.dim_feedforward, config.dropout,
