@@ -16,61 +16,51 @@ divided by ~0.
 """
 
 import torch
-from torch import Tensor, nn
+from torch import Tensor
 
-from .dataset_stats import mean_std
+from .units import DatasetUnits
 
 MIN_STD = 1e-3  # m or rad: below this an action dimension is constant in the data
 
 
-class ActionAnchor(nn.Module):
-    """Buffers (saved with the policy): the anchored state and action dimensions' mean/std.
-
-    The head predicts the offset of chunk step k (0-based) in units of (k + 1) * offset_scales[i]
+class ActionAnchor:
+    """The head predicts the offset of chunk step k (0-based) in units of (k + 1) * offset_scales[i]
     (dataset units: m, rad): a step's offset grows with its distance in time, and in these units a
     centimetre of motion is of order 1 for the loss, where in the action's normalization (its std over
     the workspace) it would be a few hundredths.
     """
 
-    def __init__(self, dataset_stats: dict | None, state_key: str, action_key: str, state_indices: list[int],
-                 offset_scales: list[float]):
-        super().__init__()
+    def __init__(self, units: DatasetUnits, state_indices: list[int], offset_scales: list[float]):
         if len(offset_scales) != len(state_indices) or min(offset_scales, default=1.0) <= 0:
             raise ValueError(f"action_offset_scales needs one positive unit per anchored dimension "
                              f"({len(state_indices)}), got {list(offset_scales)}")
+        self.units = units
         self.state_indices = list(state_indices)
-        n = len(self.state_indices)
-        identity = (torch.zeros(n), torch.ones(n))  # replaced by the saved buffers when loading
-        state = mean_std(dataset_stats, state_key, self.state_indices) or identity
-        action = mean_std(dataset_stats, action_key, list(range(n))) or identity
-        self.register_buffer("state_mean", state[0].clone())
-        self.register_buffer("state_std", state[1].clone())
-        self.register_buffer("action_mean", action[0].clone())
-        self.register_buffer("action_std", action[1].clone())
-        self.register_buffer("offset_scales", torch.tensor(offset_scales, dtype=torch.float32))
+        self.offset_scales = torch.tensor(offset_scales, dtype=torch.float32)
 
     def pose(self, state: Tensor) -> Tensor:
         """Normalized state (B, S) -> the current pose in dataset units (B, n)."""
-        return state[:, self.state_indices] * self.state_std + self.state_mean
+        return state[:, self.state_indices] * self.units.state_std + self.units.state_mean
 
     def normalize(self, values: Tensor) -> Tensor:
         """Set-points in dataset units (..., k <= n) of the first k action dimensions -> normalized units."""
         k = values.shape[-1]
-        return (values - self.action_mean[:k]) / self.action_std[:k]
+        return (values - self.units.action_mean[:k]) / self.units.action_std[:k]
 
     def denormalize(self, values: Tensor) -> Tensor:
         """The inverse of `normalize`."""
         k = values.shape[-1]
-        return values * self.action_std[:k] + self.action_mean[:k]
+        return values * self.units.action_std[:k] + self.units.action_mean[:k]
 
     def _frame(self, state: Tensor, chunk: int) -> tuple[Tensor, Tensor, Tensor]:
         """(anchored mask (n,), current pose (B, 1, n) and head unit per step (chunk, n), normalized units)."""
-        anchored = self.action_std > MIN_STD
-        std = torch.where(anchored, self.action_std, torch.ones_like(self.action_std))
+        action_std = self.units.action_std
+        anchored = action_std > MIN_STD
+        std = torch.where(anchored, action_std, torch.ones_like(action_std))
         steps = torch.arange(1, chunk + 1, device=state.device, dtype=state.dtype).unsqueeze(-1)
-        return anchored, self.normalize(self.pose(state)).unsqueeze(1), steps * self.offset_scales / std
+        return anchored, self.normalize(self.pose(state)).unsqueeze(1), steps * self.offset_scales.to(state) / std
 
-    def forward(self, head: Tensor, state: Tensor) -> Tensor:
+    def __call__(self, head: Tensor, state: Tensor) -> Tensor:
         """Head output (B, chunk, A) -> normalized actions: the anchored dimensions as pose + offset."""
         n = len(self.state_indices)
         anchored, pose, unit = self._frame(state, head.shape[1])

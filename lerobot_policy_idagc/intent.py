@@ -20,6 +20,21 @@ from dataclasses import dataclass
 import torch
 from torch import Tensor, nn
 
+from .keys import MODE_PHYSICAL
+
+
+def gated_intent_input(mode: Tensor, track: Tensor, force: Tensor | None) -> Tensor:
+    """The paper's eq. 1: the collaboration mode selects X. mode (B,), track and force windows (B, T, 6) ->
+    X (B, T, 12) = [x, xdot, f_h] in physical interaction, [x, xdot, 0] otherwise (one input layer for all).
+
+    x is the human track in every mode: while the hand holds the EE handle that track is the handle's
+    motion, the signal the `intent.future` label continues. Without a hand track the EE motion is x.
+    """
+    physical = (mode == MODE_PHYSICAL).view(-1, 1, 1)
+    zeros = torch.zeros_like(track)
+    wrench = zeros if force is None else torch.where(physical, force, zeros)
+    return torch.cat([track, wrench], dim=-1)
+
 
 @dataclass
 class DiagonalGaussian:

@@ -7,13 +7,12 @@ This makes the intent model translation invariant, and keeps millimetre errors
 visible to the loss: in dataset-normalized absolute units 1 mm is under 1% of
 a standard deviation of the hand's workspace position.
 
-With `constant_velocity` the reference is the constant-velocity extrapolation
-of the newest sample (position and velocity), so the HIE learns only how the
-human departs from it: near-term accuracy comes for free (extrapolation is
-hard to beat at 0.1 s), and the model's capacity goes to intent changes.
-Without it the reference is the newest position held still. Velocity
-residuals are scaled by the future label's velocity std; the past keeps the
-preprocessor's dataset normalization.
+The reference is the constant-velocity extrapolation of the newest sample
+(position and velocity), so the HIE learns only how the human departs from it:
+near-term accuracy comes for free (extrapolation is hard to beat at 0.1 s), and
+the model's capacity goes to intent changes. Velocity residuals are scaled by
+the future label's velocity std; the past keeps the preprocessor's dataset
+normalization.
 
 Position residuals are in units that grow linearly with the horizon: step k of
 T is in k / T * `position_scale`, as a departure from the reference grows. With
@@ -23,53 +22,34 @@ at 0.1 s against 3 mm for the reference alone; in growing units a unit output is
 """
 
 import torch
-from torch import Tensor, nn
+from torch import Tensor
 
-from .dataset_stats import mean_std
-
-
-def _window_stats(dataset_stats: dict | None, key: str) -> tuple[Tensor, Tensor] | None:
-    stats = mean_std(dataset_stats, key, slice(-6, None))
-    return None if stats is None else (stats[0], stats[1].clamp_min(1e-6))
+from .units import DatasetUnits
 
 
-class IntentFrame(nn.Module):
-    """Buffers (saved with the policy): the track's and the future label's mean/std, and the position scale."""
+class IntentFrame:
+    """The HIE's units, from the track's and the future label's statistics (DatasetUnits)."""
 
-    def __init__(self, dataset_stats: dict | None, track_key: str, future_key: str, position_scale: float,
-                 constant_velocity: bool = True, rate_hz: float = 100.0):
-        super().__init__()
+    def __init__(self, units: DatasetUnits, position_scale: float, rate_hz: float = 100.0):
         if position_scale <= 0:
             raise ValueError(f"intent_position_scale must be positive, got {position_scale}")
         if rate_hz <= 0:
             raise ValueError(f"intent_rate_hz must be positive, got {rate_hz}")
-        identity = (torch.zeros(6), torch.ones(6))  # replaced by the saved buffers when loading
-        track = _window_stats(dataset_stats, track_key) or identity
-        future = _window_stats(dataset_stats, future_key) or track
-        # Clones: buffers sharing storage would be saved once by safetensors and fail to load.
-        self.register_buffer("track_mean", track[0].clone())
-        self.register_buffer("track_std", track[1].clone())
-        self.register_buffer("future_mean", future[0].clone())
-        self.register_buffer("future_std", future[1].clone())
-        self.position_scale = position_scale
-        self.constant_velocity, self.rate_hz = constant_velocity, rate_hz
+        self.units, self.position_scale, self.rate_hz = units, position_scale, rate_hz
 
     def anchor(self, past: Tensor) -> Tensor:
         """Newest track sample [x, xdot] in metres and m/s, (B, 6), from the normalized past (B, T, C >= 6)."""
-        return past[:, -1, :6] * self.track_std + self.track_mean
+        return past[:, -1, :6] * self.units.track_std + self.units.track_mean
 
     def reference(self, anchor: Tensor, steps: int) -> Tensor:
-        """Anchor (..., B, 6) -> the reference future (..., B, steps, 6) the model's output is relative to."""
+        """Anchor (..., B, 6) -> the constant-velocity future (..., B, steps, 6) the model's output is relative to."""
         position, velocity = anchor[..., None, :3], anchor[..., None, 3:6]
-        if not self.constant_velocity:
-            return torch.cat([position, self.future_mean[3:].expand_as(velocity)], -1).expand(
-                *anchor.shape[:-1], steps, 6)
         t = torch.arange(1, steps + 1, device=anchor.device, dtype=anchor.dtype).unsqueeze(-1) / self.rate_hz
         return torch.cat([position + t * velocity, velocity.expand(*anchor.shape[:-1], steps, 3)], -1)
 
     def past(self, past: Tensor) -> Tensor:
         """(B, T, C) normalized -> the same with positions as scaled displacements from the newest one."""
-        positions = (past[..., :3] - past[:, -1:, :3]) * self.track_std[:3] / self.position_scale
+        positions = (past[..., :3] - past[:, -1:, :3]) * self.units.track_std[:3] / self.position_scale
         return torch.cat([positions, past[..., 3:]], dim=-1)
 
     def position_units(self, steps: int, like: Tensor) -> Tensor:
@@ -82,10 +62,10 @@ class IntentFrame(nn.Module):
         steps = future.shape[-2]
         residual = future - self.reference(anchor, steps)
         return torch.cat([residual[..., :3] / self.position_units(steps, future),
-                          residual[..., 3:] / self.future_std[3:]], -1)
+                          residual[..., 3:] / self.units.future_std[3:]], -1)
 
     def decode_future(self, y: Tensor, anchor: Tensor) -> Tensor:
         """Model units (..., B, T, 6) with the anchor (..., B, 6) -> metres, m/s."""
         steps = y.shape[-2]
-        scaled = torch.cat([y[..., :3] * self.position_units(steps, y), y[..., 3:] * self.future_std[3:]], -1)
+        scaled = torch.cat([y[..., :3] * self.position_units(steps, y), y[..., 3:] * self.units.future_std[3:]], -1)
         return scaled + self.reference(anchor, steps)

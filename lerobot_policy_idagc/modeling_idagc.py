@@ -1,4 +1,4 @@
-"""IDAGCPolicy: the LeRobot glue around IDAGCNetwork (losses, chunk queue, ensembling)."""
+"""IDAGCPolicy: the LeRobot glue around IDAGCNetwork (losses, chunk queue, ensembling) and Acting."""
 
 import logging
 from collections import deque
@@ -11,10 +11,12 @@ from lerobot.policies.pretrained import PreTrainedPolicy
 from lerobot.utils.constants import ACTION
 from torch import Tensor
 
-from .configuration_idagc import MODE_PHYSICAL, IDAGCConfig
+from . import keys
+from .acting import Acting
+from .configuration_idagc import IDAGCConfig
 from .ensembling import TemporalEnsembler
 from .model_card import idagc_model_card
-from .network import GOAL_POSITION_UNIT, IDAGCNetwork
+from .network import IDAGCNetwork
 
 logger = logging.getLogger(__name__)
 
@@ -22,8 +24,7 @@ logger = logging.getLogger(__name__)
 class IDAGCPolicy(PreTrainedPolicy):
     """Intent-driven adaptive generalized collaboration policy (IDAGC).
 
-    Loss = alpha * KL(q(Z|X,Y) || p(Z|X)) + beta * recon(Y) + gamma * BC + mode_weight * CE(mode)
-    (+ goal_weight * the auxiliary goal error, where configured).
+    Loss = alpha * KL(q(Z|X,Y) || p(Z|X)) + beta * recon(Y) + gamma * BC + mode_weight * CE(mode).
     The intent label Y reaches the network in metres and m/s; the network's IntentFrame
     (buffers saved with the policy) maps it to the HIE's anchored units, and
     `predict_intent` maps samples back to metres and m/s.
@@ -37,6 +38,7 @@ class IDAGCPolicy(PreTrainedPolicy):
         config.validate_features()
         self.config = config
         self.network = IDAGCNetwork(config, dataset_stats)
+        self.acting = Acting(config, self.network)
         self._warned: set[str] = set()
         self.ensembler = (TemporalEnsembler(config.temporal_ensemble_coeff, config.chunk_size)
                           if config.temporal_ensemble_coeff is not None else None)
@@ -77,24 +79,24 @@ class IDAGCPolicy(PreTrainedPolicy):
         cfg = self.config
         future = mask = mode = None
         if cfg.use_intent:
-            if cfg.future_key in batch:
-                future = batch[cfg.future_key].float()
-                mask = batch.get(cfg.future_mask_key)
+            if keys.FUTURE in batch:
+                future = batch[keys.FUTURE].float()
+                mask = batch.get(keys.FUTURE_MASK)
                 mask = torch.ones(future.shape[:2], device=future.device) if mask is None else mask.float()
             else:
-                self._warn_once("future", f"IDAGC: no '{cfg.future_key}' label in the batch: "
+                self._warn_once("future", f"IDAGC: no '{keys.FUTURE}' label in the batch: "
                                           "the intent (KL, recon) loss is off.")
         if cfg.use_mode_head or cfg.use_intent:
-            if cfg.mode_key in batch:
-                mode = batch[cfg.mode_key].long().reshape(-1)
+            if keys.MODE in batch:
+                mode = batch[keys.MODE].long().reshape(-1)
             elif cfg.use_mode_head:
-                self._warn_once("mode", f"IDAGC: no '{cfg.mode_key}' label in the batch: the mode loss is off.")
+                self._warn_once("mode", f"IDAGC: no '{keys.MODE}' label in the batch: the mode loss is off.")
         return future, mask, mode
 
     def forward(self, batch: dict[str, Tensor], reduction: str = "mean") -> tuple[Tensor, dict[str, float]]:
         cfg = self.config
         future, future_mask, mode = self._labels(batch)
-        gating = mode if (cfg.teacher_forced_mode_gating and mode is not None) else None
+        gating = mode if (cfg.extras.teacher_forced_mode_gating and mode is not None) else None
         out = self.network(batch, mode_override=gating, future=future, future_mask=future_mask)
 
         # Behaviour cloning: squared error over the chunk in the head's units (anchored offsets), padding excluded.
@@ -119,43 +121,22 @@ class IDAGCPolicy(PreTrainedPolicy):
             info.update(mode_ce=ce.mean().item(),
                         mode_acc=(out.mode_logits.argmax(-1) == mode).float().mean().item())
 
-        if out.goal is not None:
-            per_sample = per_sample + self._goal_loss(out.goal, batch, info)
-
         loss = per_sample if reduction == "none" else per_sample.mean()
         info["loss"] = per_sample.mean().item()
         return loss, info
 
-    def _goal_loss(self, predicted: Tensor, batch: dict[str, Tensor], info: dict) -> Tensor:
-        """goal_weight * squared goal error (B,), zero where the frame has no goal label."""
-        cfg = self.config
-        if cfg.goal_key not in batch:
-            self._warn_once("goal", f"IDAGC: no '{cfg.goal_key}' label in the batch: the goal loss is off.")
-            return predicted.new_zeros(predicted.shape[0])
-        target = self.network.goal_target(batch[cfg.goal_key].float(), batch)
-        mask = batch.get(cfg.goal_mask_key)
-        mask = predicted.new_ones(predicted.shape[0]) if mask is None else mask.float().reshape(-1)
-        sq = F.mse_loss(predicted, target, reduction="none").mean(-1)  # (B,)
-        error = (predicted - target).norm(dim=-1) * GOAL_POSITION_UNIT * 1000  # mm
-        info["goal_mm"] = ((error * mask).sum() / mask.sum().clamp_min(1)).item()
-        return cfg.goal_weight * sq * mask
-
     @torch.inference_mode()
     def predict_action_chunk(self, batch: dict[str, Tensor], **kwargs) -> Tensor:
-        """(B, chunk, A), normalized; Z is the prior's mean and the mode head gates the HIE.
-
-        In physical interaction the acting switches may shape the x, y, z set-points: the HIE's predicted
-        hand trajectory (intent_setpoint_lookahead_s) and compliance (physical_compliance_stiffness).
-        """
+        """(B, chunk, A), normalized, as acted (acting.py); Z is the prior's mean and the mode head gates the HIE."""
         return self._chunk_and_mode(batch)[0]
 
     def _chunk_and_mode(self, batch: dict[str, Tensor]) -> tuple[Tensor, Tensor]:
         """The acted chunk (B, chunk, A) and the collaboration mode (B,) it was acted in."""
         self.eval()
-        out = self.network(batch, sample_z=False, decode_intent=self.config.follows_intent)
-        mode = self.network.gating_mode(out.mode_logits, out.gating_mode, out.actions.shape[0], out.actions.device)
-        shaped = self.config.shapes_physical_setpoints
-        return (self.network.physical_setpoints(out, batch, mode) if shaped else out.actions), mode
+        decode = self.config.acting.intent_setpoint_lookahead_s is not None
+        out = self.network(batch, sample_z=False, decode_intent=decode)
+        mode = self.acting.mode(out)
+        return self.acting.chunk(out, batch, mode), mode
 
     @torch.inference_mode()
     def select_action(self, batch: dict[str, Tensor], **kwargs) -> Tensor:
@@ -163,10 +144,7 @@ class IDAGCPolicy(PreTrainedPolicy):
         self.eval()
         if self.ensembler is not None:
             chunk, mode = self._chunk_and_mode(batch)
-            action = self.ensembler.update(chunk)
-            if self.config.physical_newest_chunk:
-                action = torch.where((mode == MODE_PHYSICAL).unsqueeze(-1), chunk[:, 0], action)
-            return action
+            return self.acting.action(self.ensembler.update(chunk), chunk, mode)
         if not self._action_queue:
             chunk = self.predict_action_chunk(batch)[:, : self.config.n_action_steps]
             self._action_queue.extend(chunk.transpose(0, 1))

@@ -8,12 +8,11 @@ One forward pass, as in the paper's Fig. 2:
     force window   -> causal conv (+ spectrogram ResNet) -----> force token
     newest hand-track sample [x - x_EE, xdot] -> linear ---------> track token
     [task, views, state, force, track] -> mode head -> mode logits
-    [views, state] -> goal head -> scene goal relative to the EE (training-only auxiliary target)
     mode selects X (hand track, + force in physical interaction) -> HIE -> Z -> Z token
     [task, views, state, force, Z, track, action] -> causal Transformer -> action token -> MLP -> chunk
     chunk + current pose from the state -> set-points (state-anchored actions)
-    acting in physical interaction (switches): x, y, z set-points from the HIE's predicted hand
-    trajectory, and moved by the human's push (compliance)
+
+The network is only the model: how its chunk is acted on is acting.py's.
 """
 
 from dataclasses import dataclass
@@ -21,25 +20,21 @@ from dataclasses import dataclass
 import torch
 from torch import Tensor, nn
 
+from . import keys
 from .action_anchor import ActionAnchor
-from .compliance import Compliance
-from .configuration_idagc import MODE_AUTONOMOUS, MODE_PHYSICAL, NUM_MODES, IDAGCConfig
+from .configuration_idagc import IDAGCConfig
 from .encoders.force import ForceEncoder
 from .encoders.language import TextEncoder
 from .encoders.state import StateEncoder
 from .encoders.vision import FiLMResNetEncoder
 from .heads import ActionHead, TokenHead
-from .image_augment import random_shift
-from .intent import HumanIntentEncoder, IntentOutput
+from .intent import HumanIntentEncoder, IntentOutput, gated_intent_input
 from .intent_frame import IntentFrame
-from .mode_gating import gated_intent_input
 from .trunk import CausalTransformer
+from .units import DatasetUnits
 
-# Where the preprocessor puts the cached sentence embedding of the task string.
-TASK_EMBEDDING_KEY = "observation.language.embedding"
 # Metres per unit of the track token's hand-to-EE position (the hand is within about a metre of the EE).
 TRACK_POSITION_UNIT = 0.1
-GOAL_POSITION_UNIT = 0.1  # metres per unit of the goal head's output
 
 
 @dataclass
@@ -51,56 +46,49 @@ class NetworkOutput:
     intent: IntentOutput | None
     intent_target: Tensor | None = None  # (B, T_fut, 6) the label in the intent frame, when one was given
     intent_anchor: Tensor | None = None  # (B, 6) the newest track sample the intent frame is relative to
-    goal: Tensor | None = None  # (B, 3) the goal head's scene goal relative to the EE, in GOAL_POSITION_UNIT
 
 
 class IDAGCNetwork(nn.Module):
     def __init__(self, config: IDAGCConfig, dataset_stats: dict | None = None):
         super().__init__()
         self.config = config
+        extras = config.extras
         d = config.dim_model
-        self.text = TextEncoder(config.text_embedding_dim, d) if config.use_language else None
+        self.text = TextEncoder(d) if config.use_language else None
         self.vision = FiLMResNetEncoder(d, d, config.vision_norm_groups, config.spatial_softmax_keypoints,
                                         config.image_resize, config.vision_weights_path, config.use_film)
-        self.state = (StateEncoder(config.input_features[config.state_key].shape[0], d)
-                      if config.use_state else None)
+        self.state = StateEncoder(config.input_features[keys.STATE].shape[0], d) if config.use_state else None
         self.force = (ForceEncoder(d, config.force_causal_conv, config.force_spectrogram, config.force_conv_channels,
                                    config.force_conv_layers, config.spectrogram_n_fft, config.spectrogram_hop,
                                    config.spectrogram_resnet_stages, config.vision_norm_groups)
                       if config.use_force else None)
         num_obs_tokens = (int(config.use_language) + len(config.camera_keys) + int(config.use_state)
                           + int(config.use_force))
-        self.mode_head = (TokenHead(d, num_obs_tokens + int(config.mode_head_tracks), config.head_hidden_dim, NUM_MODES)
+        self.mode_head = (TokenHead(d, num_obs_tokens + int(extras.use_track_token), config.head_hidden_dim,
+                                    keys.NUM_MODES)
                           if config.use_mode_head else None)
+        self.units = DatasetUnits(dataset_stats, extras.action_anchor_state_indices, config.intent_track_key)
         if config.use_intent:
             self.intent = HumanIntentEncoder(
                 input_dim=12, output_dim=6, obs_window=config.obs_window, future_window=config.future_window,
                 dim=config.intent_dim, heads=config.intent_heads, dim_feedforward=config.intent_dim_feedforward,
                 past_layers=config.intent_past_layers, future_layers=config.intent_future_layers,
                 decoder_layers=config.intent_decoder_layers, latent_dim=config.latent_dim, dropout=config.dropout,
-                patch=config.intent_patch_size,
+                patch=extras.intent_patch_size,
             )
-            self.intent_frame = IntentFrame(dataset_stats, config.intent_track_key, config.future_key,
-                                            config.intent_position_scale, config.intent_cv_residual,
-                                            config.intent_rate_hz)
+            self.intent_frame = IntentFrame(self.units, extras.intent_position_scale, config.intent_rate_hz)
             self.z_token = nn.Linear(config.latent_dim, d)
         else:
             self.intent = self.intent_frame = None
         # Z is translation invariant (intent frame): where the hand is, relative to the EE, comes in its own token.
-        self.track_token = nn.Linear(6, d) if config.uses_track_token else None
-        # Views and state are consecutive observation tokens: [task?, views..., state, force?].
-        self.goal_tokens = slice(int(config.use_language), int(config.use_language) + len(config.camera_keys) + 1)
-        self.goal_head = (TokenHead(d, len(config.camera_keys) + 1, config.head_hidden_dim, 3)
-                          if config.goal_weight > 0 else None)
+        self.track_token = nn.Linear(6, d) if extras.use_track_token else None
         self.action_token = nn.Parameter(torch.randn(1, 1, d) * 0.02)
         self.trunk = CausalTransformer(d, config.n_heads, config.n_layers, config.dim_feedforward, config.dropout,
-                                       max_tokens=num_obs_tokens + int(config.use_intent) + int(config.uses_track_token)
-                                       + 1)
+                                       max_tokens=num_obs_tokens + int(config.use_intent)
+                                       + int(extras.use_track_token) + 1)
         self.action_head = ActionHead(d, config.head_hidden_dim, config.chunk_size, config.action_dim)
-        self.action_anchor = (ActionAnchor(dataset_stats, config.state_key, "action", config.action_anchor_state_indices,
-                                           config.action_offset_scales)
-                              if config.action_anchor_state_indices else None)
-        self.compliance = Compliance(dataset_stats, config.force_key) if config.use_force else None
+        self.action_anchor = (ActionAnchor(self.units, extras.action_anchor_state_indices, extras.action_offset_scales)
+                              if extras.action_anchor_state_indices else None)
 
     def encode_observation(self, batch: dict[str, Tensor]) -> Tensor:
         """[task, views..., state, force] tokens: (B, N_obs, D)."""
@@ -108,37 +96,34 @@ class IDAGCNetwork(nn.Module):
         tokens = []
         task = None
         if self.text is not None:
-            if TASK_EMBEDDING_KEY not in batch:
+            if keys.TASK_EMBEDDING not in batch:
                 raise KeyError(
-                    f"'{TASK_EMBEDDING_KEY}' missing: run the IDAGC preprocessor (it embeds the 'task' string), "
+                    f"'{keys.TASK_EMBEDDING}' missing: run the IDAGC preprocessor (it embeds the 'task' string), "
                     "or set use_language=false."
                 )
-            task = self.text(batch[TASK_EMBEDDING_KEY])
+            task = self.text(batch[keys.TASK_EMBEDDING])
             tokens.append(task)
         images = torch.stack([batch[key] for key in cfg.camera_keys], dim=1)  # (B, V, 3, H, W)
         b, v = images.shape[:2]
-        images = images.flatten(0, 1)
-        if self.training:
-            images = random_shift(images, cfg.image_shift_pad)
         condition = None if task is None else task.repeat_interleave(v, dim=0)
-        tokens.extend(self.vision(images, condition).view(b, v, -1).unbind(1))
+        tokens.extend(self.vision(images.flatten(0, 1), condition).view(b, v, -1).unbind(1))
         if self.state is not None:
-            tokens.append(self.state(batch[cfg.state_key]))
+            tokens.append(self.state(batch[keys.STATE]))
         if self.force is not None:
-            tokens.append(self.force(batch[cfg.force_key]))
+            tokens.append(self.force(batch[keys.FORCE]))
         return torch.stack(tokens, dim=1)
 
     def intent_input(self, batch: dict[str, Tensor], mode: Tensor) -> tuple[Tensor, Tensor]:
         """(HIE past input X in the intent frame (B, T_obs, 12), newest track sample in metres, m/s (B, 6))."""
         cfg = self.config
-        past = gated_intent_input(mode, batch[cfg.intent_track_key], batch[cfg.force_key] if cfg.use_force else None)
+        past = gated_intent_input(mode, batch[cfg.intent_track_key], batch[keys.FORCE] if cfg.use_force else None)
         return self.intent_frame.past(past), self.intent_frame.anchor(past)
 
     def mode_logits(self, obs_tokens: Tensor, track: Tensor | None) -> Tensor | None:
-        """(B, NUM_MODES) from the observation tokens (B, N_obs, D) and, where configured, the track token (B, 1, D)."""
+        """(B, NUM_MODES) from the observation tokens (B, N_obs, D) and the track token (B, 1, D), if any."""
         if self.mode_head is None:
             return None
-        return self.mode_head(torch.cat([obs_tokens, track], dim=1) if self.config.mode_head_tracks else obs_tokens)
+        return self.mode_head(obs_tokens if track is None else torch.cat([obs_tokens, track], dim=1))
 
     def track(self, batch: dict[str, Tensor]) -> Tensor | None:
         """The track token (B, 1, D), None without one."""
@@ -146,11 +131,12 @@ class IDAGCNetwork(nn.Module):
 
     def gating_mode(self, mode_logits: Tensor | None, mode_override: Tensor | None, batch_size: int,
                     device: torch.device) -> Tensor:
+        """(B,) the mode that selects the HIE's input: the override (a label), else the mode head's."""
         if mode_override is not None:
             return mode_override
         if mode_logits is not None:
             return mode_logits.argmax(dim=-1)
-        return torch.full((batch_size,), self.config.default_mode, dtype=torch.long, device=device)
+        return torch.full((batch_size,), self.config.extras.default_mode, dtype=torch.long, device=device)
 
     def forward(self, batch: dict[str, Tensor], mode_override: Tensor | None = None, future: Tensor | None = None,
                 future_mask: Tensor | None = None, sample_z: bool = True, decode_intent: bool = False) -> NetworkOutput:
@@ -171,60 +157,31 @@ class IDAGCNetwork(nn.Module):
             # The decoded trajectory feeds the reconstruction loss and the intent set-point; otherwise skip it.
             intent = self.intent(past, target, future_mask, sample=sample_z, decode=decode_intent or future is not None)
             tokens.append(self.z_token(intent.z).unsqueeze(1))
-        if track is not None:
-            tokens.append(track)
-        if mode is not None and self.config.mask_human_when_autonomous:
-            human = (mode != MODE_AUTONOMOUS).view(-1, 1, 1).to(obs_tokens.dtype)
-            tokens[1:] = [token * human for token in tokens[1:]]  # the Z token and the track token
+            if track is not None:
+                tokens.append(track)
+            # In autonomous work no human directs the robot: the Z and track tokens are zeroed (without it a
+            # policy followed the hand withdrawing after the human let go).
+            human = (mode != keys.MODE_AUTONOMOUS).view(-1, 1, 1).to(obs_tokens.dtype)
+            tokens[1:] = [token * human for token in tokens[1:]]
         tokens.append(self.action_token.expand(obs_tokens.shape[0], -1, -1))
         features = self.trunk(torch.cat(tokens, dim=1))
         head = self.action_head(features[:, -1])
-        actions = head if self.action_anchor is None else self.action_anchor(head, batch[self.config.state_key])
-        goal = None if self.goal_head is None or not self.training else self.goal_head(obs_tokens[:, self.goal_tokens])
-        return NetworkOutput(actions, head, mode_logits, mode, intent, target, anchor, goal)
-
-    def goal_target(self, goal: Tensor, batch: dict[str, Tensor]) -> Tensor:
-        """The goal label (B, 3) in metres, base frame -> the goal head's units (relative to the EE)."""
-        ee = self.action_anchor.pose(batch[self.config.state_key])[:, :3]
-        return (goal - ee) / GOAL_POSITION_UNIT
+        actions = head if self.action_anchor is None else self.action_anchor(head, batch[keys.STATE])
+        return NetworkOutput(actions, head, mode_logits, mode, intent, target, anchor)
 
     def track_token_input(self, batch: dict[str, Tensor]) -> Tensor:
         """(B, 6): the newest hand sample, its position relative to the EE in units of TRACK_POSITION_UNIT
         (in the action anchor's frame, so reaching the hand is an offset the head already predicts), and its
         normalized velocity. Without x, y, z anchors: the normalized absolute sample."""
         cfg, newest = self.config, batch[self.config.intent_track_key][:, -1]
-        if self.action_anchor is None or len(cfg.action_anchor_state_indices) < 3:
+        if self.action_anchor is None or len(cfg.extras.action_anchor_state_indices) < 3:
             return newest
         hand = self.intent_frame.anchor(batch[cfg.intent_track_key])[:, :3]
-        ee = self.action_anchor.pose(batch[cfg.state_key])[:, :3]
+        ee = self.action_anchor.pose(batch[keys.STATE])[:, :3]
         return torch.cat([(hand - ee) / TRACK_POSITION_UNIT, newest[:, 3:6]], dim=-1)
 
     def head_units(self, actions: Tensor, batch: dict[str, Tensor]) -> Tensor:
         """Normalized actions (B, chunk, A) in the action head's units: the behaviour-cloning target."""
         if self.action_anchor is None:
             return actions
-        return self.action_anchor.head_units(actions, batch[self.config.state_key])
-
-    def physical_setpoints(self, out: NetworkOutput, batch: dict[str, Tensor], mode: Tensor) -> Tensor:
-        """The chunk with its x, y, z set-points shaped, in physical interaction, by the acting switches.
-
-        Intent (follows_intent): set-point k = predicted hand position at k / control_rate_hz + lookahead,
-        minus the hand's offset from the EE now (the hand holds the EE handle). Compliance: every set-point
-        moves by the human's push over the stiffness. `mode` (B,) is the acting mode (gating_mode). Normalized
-        action units in and out.
-        """
-        cfg, anchor = self.config, self.action_anchor
-        pose = anchor.pose(batch[cfg.state_key])  # (B, n) the EE pose now, dataset units
-        positions = anchor.denormalize(out.actions[..., :3])  # (B, chunk, 3) metres
-        if cfg.follows_intent:
-            future = self.intent_frame.decode_future(out.intent.future, out.intent_anchor)  # (B, T_fut, 6)
-            times = torch.arange(cfg.chunk_size, device=future.device) / cfg.control_rate_hz
-            steps = ((times + cfg.intent_setpoint_lookahead_s) * cfg.intent_rate_hz).round().long() - 1
-            offset = out.intent_anchor[:, :3] - pose[:, :3]
-            positions = future[:, steps.clamp(0, future.shape[1] - 1), :3] - offset.unsqueeze(1)
-        if cfg.complies:
-            positions = positions + self.compliance(batch[cfg.force_key], pose[:, 3:6],
-                                                    cfg.physical_compliance_stiffness).unsqueeze(1)
-        physical = (mode == MODE_PHYSICAL).view(-1, 1, 1)
-        return torch.cat([torch.where(physical, anchor.normalize(positions), out.actions[..., :3]),
-                          out.actions[..., 3:]], dim=-1)
+        return self.action_anchor.head_units(actions, batch[keys.STATE])

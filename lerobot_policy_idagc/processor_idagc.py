@@ -20,9 +20,9 @@ from lerobot.processor import (
     make_policy_processor_pipelines,
 )
 
+from . import keys
 from .configuration_idagc import IDAGCConfig
-from .encoders.language import TaskEmbeddingCache
-from .network import TASK_EMBEDDING_KEY
+from .encoders.language import EMBEDDING_DIM, TaskEmbeddingCache
 
 
 @ProcessorStepRegistry.register(name="idagc_task_embedding")
@@ -51,7 +51,7 @@ class TaskEmbeddingProcessorStep(ProcessorStep):
             )
         tasks = [task] if isinstance(task, str) else list(task)
         observation = dict(transition.get(TransitionKey.OBSERVATION) or {})
-        observation[TASK_EMBEDDING_KEY] = self._cache(tasks)
+        observation[keys.TASK_EMBEDDING] = self._cache(tasks)
         new_transition = transition.copy()
         new_transition[TransitionKey.OBSERVATION] = observation
         return new_transition
@@ -74,22 +74,22 @@ class TaskEmbeddingProcessorStep(ProcessorStep):
     def transform_features(
         self, features: dict[PipelineFeatureType, dict[str, PolicyFeature]]
     ) -> dict[PipelineFeatureType, dict[str, PolicyFeature]]:
-        features[PipelineFeatureType.OBSERVATION][TASK_EMBEDDING_KEY] = PolicyFeature(
-            type=FeatureType.LANGUAGE, shape=(384,)
+        features[PipelineFeatureType.OBSERVATION][keys.TASK_EMBEDDING] = PolicyFeature(
+            type=FeatureType.LANGUAGE, shape=(EMBEDDING_DIM,)
         )
         return features
 
 
 def required_stat_keys(config: IDAGCConfig) -> list[str]:
     """Every numeric feature the network reads: each must have mean/std stats."""
-    keys = [*config.camera_keys, "action"]
+    required = [*config.camera_keys, keys.ACTION]
     if config.use_state:
-        keys.append(config.state_key)
+        required.append(keys.STATE)
     if config.use_force:
-        keys.append(config.force_key)
+        required.append(keys.FORCE)
     if config.use_intent:
-        keys.append(config.intent_track_key)
-    return keys
+        required.append(config.intent_track_key)
+    return required
 
 
 def check_stats(config: IDAGCConfig, dataset_stats: dict[str, dict[str, Any]] | None) -> None:

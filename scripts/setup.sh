@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Creates .venv with Python 3.12 and installs both plugins (editable) with their pinned LeRobot.
+# Creates .venv with Python 3.12 and installs the policy, the simulator and the bench (editable) with their pinned LeRobot.
 # Idempotent: re-running only reinstalls when the project files changed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,11 +26,11 @@ if [ ! -x .venv/bin/python ]; then
   $py -m venv .venv
 fi
 
-stamp=.venv/.installed-$(cat pyproject.toml envs/pyproject.toml | sha1sum | cut -c1-12)
+stamp=.venv/.installed-$(cat pyproject.toml envs/pyproject.toml bench/pyproject.toml | sha1sum | cut -c1-12)
 if [ ! -f "$stamp" ]; then
   .venv/bin/python -m pip install -q --upgrade pip
-  # One pip command for everything: a later separate install would move huggingface_hub past LeRobot's pin.
-  .venv/bin/python -m pip install -q -e ./envs -e '.[test]'
+  # One pip command for all three: a later separate install would move huggingface_hub past LeRobot's pin.
+  .venv/bin/python -m pip install -q -e ./envs -e ./bench -e '.[test]'
   rm -f .venv/.installed-*
   touch "$stamp"
 fi

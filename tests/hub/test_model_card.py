@@ -5,7 +5,7 @@ from types import SimpleNamespace
 
 from lerobot.configs.types import FeatureType, PolicyFeature
 
-from lerobot_policy_idagc import IDAGCConfig
+from lerobot_policy_idagc import ActingConfig, ExtrasConfig, IDAGCConfig
 from lerobot_policy_idagc.model_card import METRICS_FILE, idagc_model_card
 
 
@@ -17,7 +17,8 @@ def _run(output_dir):
 
 def _config():
     config = IDAGCConfig(use_force=False, use_intent=False, use_mode_head=False, use_state=False,
-                         repo_id="user/card_test")
+                         acting=ActingConfig(intent_setpoint_lookahead_s=None, compliance_stiffness=None),
+                         extras=ExtrasConfig(use_track_token=False), repo_id="user/card_test")
     config.input_features = {"observation.images.front": PolicyFeature(FeatureType.VISUAL, (3, 32, 32))}
     config.output_features = {"action": PolicyFeature(FeatureType.ACTION, (7,))}
     return config

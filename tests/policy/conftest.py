@@ -137,14 +137,16 @@ def load_batch(root: Path, config, batch_size: int = 8, seed: int = 0, repo_id: 
 
 
 def build_policy(root: Path, repo_id: str = SYNTHETIC_REPO_ID, **config_kwargs):
-    """An IDAGC built by LeRobot's own factory from the dataset at root, with its processors."""
+    """An IDAGC built by LeRobot's own factory from the dataset at root, with its processors; the nested
+    settings as dicts (`acting={"compliance_stiffness": None}`)."""
     from lerobot.datasets.lerobot_dataset import LeRobotDatasetMetadata
     from lerobot.policies.factory import make_policy, make_pre_post_processors
 
-    from lerobot_policy_idagc import IDAGCConfig
+    from lerobot_policy_idagc import ActingConfig, ExtrasConfig, IDAGCConfig
 
     meta = LeRobotDatasetMetadata(repo_id, root=root)
-    config = IDAGCConfig(**config_kwargs)
+    groups = {"acting": ActingConfig, "extras": ExtrasConfig}  # nested settings given as dicts
+    config = IDAGCConfig(**{k: groups[k](**v) if k in groups else v for k, v in config_kwargs.items()})
     policy = make_policy(config, ds_meta=meta)
     preprocessor, postprocessor = make_pre_post_processors(config, dataset_stats=meta.stats)
     return policy, preprocessor, postprocessor, meta

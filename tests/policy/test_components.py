@@ -6,13 +6,13 @@ import numpy as np
 import pytest
 import torch
 
-from lerobot_policy_idagc.configuration_idagc import MODE_AUTONOMOUS, MODE_PHYSICAL, MODE_REMOTE
+from lerobot_policy_idagc.keys import MODE_AUTONOMOUS, MODE_PHYSICAL, MODE_REMOTE
 from lerobot_policy_idagc.encoders.force import CausalConvEncoder, ForceEncoder
 from lerobot_policy_idagc.encoders.vision import FiLMResNetEncoder
 from lerobot_policy_idagc.ensembling import TemporalEnsembler
-from lerobot_policy_idagc.intent import DiagonalGaussian, HumanIntentEncoder
-from lerobot_policy_idagc.mode_gating import gated_intent_input
+from lerobot_policy_idagc.intent import DiagonalGaussian, HumanIntentEncoder, gated_intent_input
 from lerobot_policy_idagc.trunk import CausalTransformer
+from lerobot_policy_idagc.units import DatasetUnits
 
 
 @pytest.fixture(autouse=True)
@@ -182,11 +182,14 @@ INTENT_STATS = {
 }
 
 
-@pytest.mark.parametrize("constant_velocity", [True, False])
-def test_intent_frame_round_trip_and_translation_invariance(constant_velocity):
+def intent_frame(position_scale: float = 0.05):
     from lerobot_policy_idagc.intent_frame import IntentFrame
 
-    frame = IntentFrame(INTENT_STATS, "observation.human", "intent.future", 0.05, constant_velocity)
+    return IntentFrame(DatasetUnits(INTENT_STATS, [], "observation.human"), position_scale)
+
+
+def test_intent_frame_round_trip_and_translation_invariance():
+    frame = intent_frame()
     past = torch.randn(2, 50, 12)
     anchor = frame.anchor(past)
     future = torch.randn(2, 100, 6)
@@ -199,32 +202,25 @@ def test_intent_frame_round_trip_and_translation_invariance(constant_velocity):
     torch.testing.assert_close(frame.past(shifted), frame.past(past))
     torch.testing.assert_close(frame.encode_future(moved, frame.anchor(shifted)), frame.encode_future(future, anchor))
     with pytest.raises(ValueError, match="position_scale"):
-        IntentFrame(INTENT_STATS, "observation.human", "intent.future", position_scale=0.0)
+        intent_frame(position_scale=0.0)
 
 
 def test_intent_frame_zero_output_is_the_constant_velocity_extrapolation():
-    from lerobot_policy_idagc.baselines.constant_velocity import ConstantVelocityBaseline
-    from lerobot_policy_idagc.intent_frame import IntentFrame
+    from idagc_bench.baselines.constant_velocity import ConstantVelocityBaseline
 
-    frame = IntentFrame(INTENT_STATS, "observation.human", "intent.future", 0.05, constant_velocity=True)
+    frame = intent_frame()
     past = torch.randn(3, 50, 12)
-    metres = past[..., :6] * frame.track_std + frame.track_mean  # the track in dataset units
+    metres = past[..., :6] * frame.units.track_std + frame.units.track_mean  # the track in dataset units
     expected = ConstantVelocityBaseline().predict(metres.numpy())
     decoded = frame.decode_future(torch.zeros(3, 100, 6), frame.anchor(past))
     torch.testing.assert_close(decoded, torch.from_numpy(expected), atol=1e-5, rtol=0)
     # A hand that really moves at constant velocity is a zero residual: nothing left to learn.
     torch.testing.assert_close(frame.encode_future(torch.from_numpy(expected), frame.anchor(past)),
                                torch.zeros(3, 100, 6), atol=1e-4, rtol=0)
-    # Without the residual, zero output means the newest position held still.
-    still = IntentFrame(INTENT_STATS, "observation.human", "intent.future", 0.05, constant_velocity=False)
-    held = still.decode_future(torch.zeros(3, 100, 6), still.anchor(past))
-    torch.testing.assert_close(held[..., :3], metres[:, -1:, :3].expand(3, 100, 3))
 
 
 def test_intent_frame_position_units_grow_with_the_horizon():
-    from lerobot_policy_idagc.intent_frame import IntentFrame
-
-    frame = IntentFrame(INTENT_STATS, "observation.human", "intent.future", 0.05, constant_velocity=True)
+    frame = intent_frame()
     past = torch.randn(2, 50, 12)
     anchor = frame.anchor(past)
     ones = torch.zeros(2, 100, 6)
@@ -263,7 +259,8 @@ def test_action_anchor_zero_offsets_hold_the_current_pose():
              "action": {"mean": torch.tensor([0.4, 0.0, 0.3, 0.0, 0.0, 0.1, 0.5]),
                         "std": torch.tensor([0.1, 0.2, 0.05, 0.1, 0.1, 0.3, 0.5])}}
     units = [0.03, 0.03, 0.03, 0.1, 0.1, 0.1]
-    anchor = ActionAnchor(stats, "observation.state", "action", [7, 8, 9, 10, 11, 12], units)
+    indices = [7, 8, 9, 10, 11, 12]
+    anchor = ActionAnchor(DatasetUnits(stats, indices, "observation.human"), indices, units)
     state = torch.randn(4, 13)
 
     def dataset_units(actions):
@@ -280,11 +277,11 @@ def test_action_anchor_zero_offsets_hold_the_current_pose():
     head = torch.randn(4, 10, 7)
     torch.testing.assert_close(anchor.head_units(anchor(head, state), state), head)  # the BC target's inverse
     stats["action"]["std"][4] = 0.0  # a dimension the data never varies stays absolute
-    constant = ActionAnchor(stats, "observation.state", "action", [7, 8, 9, 10, 11, 12], units)
+    constant = ActionAnchor(DatasetUnits(stats, indices, "observation.human"), indices, units)
     assert not constant(torch.zeros(4, 10, 7), state)[..., 4].any()
     torch.testing.assert_close(constant.head_units(constant(head, state), state), head)
     with pytest.raises(ValueError, match="action_offset_scales"):
-        ActionAnchor(stats, "observation.state", "action", [7, 8, 9], [0.03])
+        ActionAnchor(DatasetUnits(stats, [7, 8, 9], "observation.human"), [7, 8, 9], [0.03])
 
 
 def test_vision_encoder_loads_a_local_torchvision_weights_file(tmp_path):
@@ -303,22 +300,22 @@ def test_vision_encoder_loads_a_local_torchvision_weights_file(tmp_path):
 def test_compliance_pushes_the_set_point_along_the_base_frame_force():
     from lerobot_env_ur5hrc.kinematics import tool_matrix
 
-    from lerobot_policy_idagc.compliance import Compliance, rotvec_to_matrix
+    from lerobot_policy_idagc.acting import compliance_offset, human_push, rotvec_to_matrix
 
     rotvecs = torch.randn(5, 3) * 0.5
     expected = torch.from_numpy(np.stack([tool_matrix(r) for r in rotvecs.double().numpy()])).float()
     torch.testing.assert_close(rotvec_to_matrix(rotvecs) @ torch.diag(torch.tensor([1.0, -1.0, -1.0])), expected,
                                atol=1e-5, rtol=0)
     stats = {"observation.force": {"mean": [1.0, 0, 0, 0, 0, 0], "std": [2.0, 2.0, 2.0, 1, 1, 1]}}
-    compliance = Compliance(stats, "observation.force")
+    units = DatasetUnits(stats, [], "observation.human")
     sensor = torch.zeros(2, 50, 6)
     sensor[0, -5:, :3] = torch.tensor([11.0, 0.0, 0.0])  # 11 N along sensor x, in dataset units
     sensor[1, -5:, :3] = torch.tensor([0.3, 0.0, 0.0])  # inside the 0.5 N deadband
     normalized = (sensor - torch.tensor(stats["observation.force"]["mean"])) / torch.tensor(
         stats["observation.force"]["std"])
     yaw = torch.tensor([[0.0, 0.0, math.pi / 2], [0.0, 0.0, 0.0]])  # tool turned 90 deg about the base z
-    offset = compliance(normalized, yaw, 200.0)
+    offset = compliance_offset(human_push(units, normalized, yaw), 200.0)
     push = torch.from_numpy(tool_matrix(yaw[0].double().numpy())).float() @ torch.tensor([11.0, 0, 0])
-    torch.testing.assert_close(compliance.push(normalized, yaw)[0], push, atol=1e-5, rtol=0)
+    torch.testing.assert_close(human_push(units, normalized, yaw)[0], push, atol=1e-5, rtol=0)
     torch.testing.assert_close(offset[0], push / push.norm() * (11.0 - 0.5) / 200.0, atol=1e-6, rtol=0)
     assert not offset[1].any(), "a push inside the deadband moves nothing"

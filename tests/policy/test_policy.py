@@ -8,8 +8,9 @@ import torch
 from lerobot.policies.factory import make_pre_post_processors
 
 from lerobot_policy_idagc import IDAGCPolicy
-from lerobot_policy_idagc.configuration_idagc import MODE_AUTONOMOUS, MODE_REMOTE
-from lerobot_policy_idagc.baselines.constant_velocity import ConstantVelocityBaseline
+from lerobot_policy_idagc.acting import compliance_offset, human_push
+from lerobot_policy_idagc.keys import MODE_AUTONOMOUS, MODE_REMOTE
+from idagc_bench.baselines.constant_velocity import ConstantVelocityBaseline
 
 
 def _observation(batch: dict, n: int = 2) -> dict:
@@ -23,9 +24,9 @@ def test_tiny_idagc_overfits_a_tiny_recording(recorded_dataset, build_tiny_polic
     """The simulator's recording, all three modes in the batch; free bits off so the loss can fall to ~0."""
     repo_id, root = recorded_dataset
     torch.manual_seed(0)
-    policy, pre, _, _ = build_tiny_policy(root, repo_id=repo_id, kl_free_bits=0.0, goal_weight=1.0)
+    policy, pre, _, _ = build_tiny_policy(root, repo_id=repo_id, kl_free_bits=0.0)
     batch = pre(load_training_batch(root, policy.config, repo_id=repo_id)[0])
-    assert batch["intent.goal_mask"].sum() > 0  # the label survives LeRobot's processor
+    assert batch["intent.future"].shape[1:] == (100, 6)  # the label survives LeRobot's processor
     optimizer = torch.optim.AdamW(policy.get_optim_params(), lr=2e-3)
     policy.train()
     history = []
@@ -36,12 +37,11 @@ def test_tiny_idagc_overfits_a_tiny_recording(recorded_dataset, build_tiny_polic
         optimizer.step()
         history.append(info)
     first, last = history[0], history[-1]
-    assert {"bc", "kl", "recon", "mode_ce", "mode_acc", "goal_mm", "loss"} <= set(last)
+    assert {"bc", "kl", "recon", "mode_ce", "mode_acc", "loss"} <= set(last)
     assert last["loss"] < first["loss"] / 10, (first, last)
     # The HIE starts at the constant-velocity extrapolation (zero residual), already a fair guess.
     assert last["bc"] < first["bc"] / 10 and last["recon"] < first["recon"] / 5
     assert last["mode_acc"] == 1.0
-    assert last["goal_mm"] < first["goal_mm"] / 5, (first["goal_mm"], last["goal_mm"])
 
 
 def test_save_then_load_gives_bit_identical_actions(synthetic_dataset_root, build_tiny_policy,
@@ -60,7 +60,7 @@ def test_save_then_load_gives_bit_identical_actions(synthetic_dataset_root, buil
 
     loaded = IDAGCPolicy.from_pretrained(tmp_path)
     loaded_pre, loaded_post = make_pre_post_processors(loaded.config, pretrained_path=str(tmp_path))
-    torch.testing.assert_close(loaded.network.intent_frame.track_std, policy.network.intent_frame.track_std,
+    torch.testing.assert_close(loaded.network.units.track_std, policy.network.units.track_std,
                                rtol=0, atol=0)
     policy.reset()
     loaded.reset()
@@ -90,7 +90,7 @@ def test_plain_chunk_execution_queues_n_action_steps(synthetic_dataset_root, bui
 
 def test_physical_newest_chunk_acts_on_the_newest_chunk_only_in_physical_interaction(
         synthetic_dataset_root, build_tiny_policy, load_training_batch):
-    policy, pre, _, _ = build_tiny_policy(synthetic_dataset_root, physical_newest_chunk=True)
+    policy, pre, _, _ = build_tiny_policy(synthetic_dataset_root, acting={"newest_chunk_in_physical": True})
     raw, _ = load_training_batch(synthetic_dataset_root, policy.config)
     obs = pre(_observation(raw))
     ensembled = []
@@ -151,9 +151,9 @@ def test_inference_gates_the_intent_input_with_the_predicted_mode(synthetic_data
 
 
 @pytest.mark.parametrize("reads_track", [True, False])
-def test_mode_head_reads_where_the_hand_is_only_when_configured(synthetic_dataset_root, build_tiny_policy,
-                                                                load_training_batch, reads_track):
-    policy, pre, _, _ = build_tiny_policy(synthetic_dataset_root, mode_head_reads_track=reads_track)
+def test_mode_head_reads_where_the_hand_is_through_the_track_token(synthetic_dataset_root, build_tiny_policy,
+                                                                   load_training_batch, reads_track):
+    policy, pre, _, _ = build_tiny_policy(synthetic_dataset_root, extras={"use_track_token": reads_track})
     raw, _ = load_training_batch(synthetic_dataset_root, policy.config)
     obs = pre(_observation(raw))
     moved = dict(obs, **{"observation.human": obs["observation.human"] + 1.0})  # the hand elsewhere, all else equal
@@ -185,29 +185,33 @@ def test_missing_required_feature_is_an_error_naming_it(reduced_dataset_root, bu
     with pytest.raises(ValueError, match="observation.force"):
         build_tiny_policy(reduced_dataset_root)
     with pytest.raises(ValueError, match="observation.human"):
-        build_tiny_policy(reduced_dataset_root, use_force=False)
+        build_tiny_policy(reduced_dataset_root, use_force=False, acting={"compliance_stiffness": None})
 
 
 def test_action_anchor_outside_the_state_is_an_error_naming_the_fix(synthetic_dataset_root, build_tiny_policy):
     with pytest.raises(ValueError, match=r"outside the 13-D state.*action_anchor_state_indices=\[\]"):
-        build_tiny_policy(synthetic_dataset_root, action_anchor_state_indices=[7, 8, 13])
+        build_tiny_policy(synthetic_dataset_root, extras={"action_anchor_state_indices": [7, 8, 13]},
+                          acting={"compliance_stiffness": None})
     with pytest.raises(ValueError, match="use_state"):
         build_tiny_policy(synthetic_dataset_root, use_state=False)
-    with pytest.raises(ValueError, match=r"\[0, 1.0\) s.*intent_setpoint_lookahead_s=null"):
-        build_tiny_policy(synthetic_dataset_root, intent_setpoint_lookahead_s=1.5)
-    with pytest.raises(ValueError, match="positive.*physical_compliance_stiffness=null"):
-        build_tiny_policy(synthetic_dataset_root, physical_compliance_stiffness=0.0)
-    policy, *_ = build_tiny_policy(synthetic_dataset_root, use_state=False, action_anchor_state_indices=[])
+    with pytest.raises(ValueError, match=r"\[0, 1.0\) s.*pass null"):
+        build_tiny_policy(synthetic_dataset_root, acting={"intent_setpoint_lookahead_s": 1.5})
+    with pytest.raises(ValueError, match="positive.*--policy.acting.compliance_stiffness=null"):
+        build_tiny_policy(synthetic_dataset_root, acting={"compliance_stiffness": 0.0})
+    # The acting rules need the pose anchors: without them, an error that names the switch to turn off.
+    no_anchors = {"action_anchor_state_indices": [], "action_offset_scales": []}
+    with pytest.raises(ValueError, match="--policy.acting.intent_setpoint_lookahead_s=null"):
+        build_tiny_policy(synthetic_dataset_root, extras=no_anchors)
+    policy, *_ = build_tiny_policy(synthetic_dataset_root, use_state=False, extras=no_anchors,
+                                   acting={"intent_setpoint_lookahead_s": None, "compliance_stiffness": None})
     assert policy.network.action_anchor is None
-    # The default acting switches need the pose anchors: without them they stay off.
-    assert not policy.config.follows_intent and not policy.config.complies
 
 
 def test_physical_interaction_set_points_follow_the_predicted_hand(synthetic_dataset_root, build_tiny_policy,
                                                                    load_training_batch):
-    policy, pre, post, _ = build_tiny_policy(synthetic_dataset_root, intent_setpoint_lookahead_s=0.15,
-                                             physical_compliance_stiffness=None)
-    policy.eval()  # as lerobot-eval acts: no training-time image shifts
+    policy, pre, post, _ = build_tiny_policy(synthetic_dataset_root, acting={"intent_setpoint_lookahead_s": 0.15,
+                                                                             "compliance_stiffness": None})
+    policy.eval()
     raw, _ = load_training_batch(synthetic_dataset_root, policy.config)
     obs = _observation(raw, 3)
     with torch.no_grad():
@@ -228,8 +232,11 @@ def test_physical_interaction_set_points_follow_the_predicted_hand(synthetic_dat
 
 
 @pytest.mark.parametrize("switches", [
-    dict(use_force=False, use_human_track=False),  # one camera, no force, no hand track, no labels
-    dict(use_force=False, use_intent=False, use_mode_head=False),  # LIBERO-like: vision, language, state
+    # one camera, no force, no hand track, no labels
+    dict(use_force=False, use_human_track=False, acting={"compliance_stiffness": None}),
+    # LIBERO-like: vision, language, state
+    dict(use_force=False, use_intent=False, use_mode_head=False, extras={"use_track_token": False},
+         acting={"compliance_stiffness": None, "intent_setpoint_lookahead_s": None}),
 ])
 def test_missing_modalities_train_and_act_by_configuration(reduced_dataset_root, build_tiny_policy,
                                                            load_training_batch, switches, caplog):
@@ -266,22 +273,23 @@ def test_per_sample_loss_for_lerobot_sample_weighting(synthetic_dataset_root, bu
 
 def test_compliance_moves_physical_set_points_by_the_push(synthetic_dataset_root, build_tiny_policy,
                                                           load_training_batch):
-    policy, pre, post, _ = build_tiny_policy(synthetic_dataset_root, physical_compliance_stiffness=100.0,
-                                             intent_setpoint_lookahead_s=None)
-    policy.eval()  # as lerobot-eval acts: no training-time image shifts
+    policy, pre, post, _ = build_tiny_policy(synthetic_dataset_root, acting={"compliance_stiffness": 100.0,
+                                                                             "intent_setpoint_lookahead_s": None})
+    policy.eval()
     raw, _ = load_training_batch(synthetic_dataset_root, policy.config)
     batch = pre(_observation(raw, 3))
     with torch.no_grad():
         policy.network.mode_head.mlp[-1].bias.copy_(torch.tensor([0.0, 0.0, 1e3]))  # the head says physical
         head = post(policy.network(batch, sample_z=False).actions)
-        offset = policy.network.compliance(batch["observation.force"], policy.network.action_anchor.pose(
-            batch["observation.state"])[:, 3:6], 100.0)
+        push = human_push(policy.network.units, batch["observation.force"],
+                          policy.network.action_anchor.pose(batch["observation.state"])[:, 3:6])
+        offset = compliance_offset(push, 100.0)
     assert offset.abs().max() > 1e-3, "the synthetic spring force must push"
     chunk = post(policy.predict_action_chunk(batch))
     torch.testing.assert_close(chunk[..., :3], head[..., :3] + offset.unsqueeze(1), atol=1e-5, rtol=0)
     torch.testing.assert_close(chunk[..., 3:], head[..., 3:])
-    no_force, *_ = build_tiny_policy(synthetic_dataset_root, physical_compliance_stiffness=100.0, use_force=False)
-    assert no_force.config.shapes_physical_setpoints and not no_force.config.complies  # the HIE set-point only
+    with pytest.raises(ValueError, match="use_force=true.*--policy.acting.compliance_stiffness=null"):
+        build_tiny_policy(synthetic_dataset_root, use_force=False)
 
 
 def test_compliance_switched_on_at_acting_time_reads_the_force_in_newtons(synthetic_dataset_root, build_tiny_policy,
@@ -289,20 +297,21 @@ def test_compliance_switched_on_at_acting_time_reads_the_force_in_newtons(synthe
     """A checkpoint trained without the switch carries the force statistics the switch needs."""
     import dataclasses
 
-    policy, *_, meta = build_tiny_policy(synthetic_dataset_root, physical_compliance_stiffness=None)
+    policy, *_, meta = build_tiny_policy(synthetic_dataset_root, acting={"compliance_stiffness": None})
     policy.save_pretrained(tmp_path)
-    config = dataclasses.replace(policy.config, physical_compliance_stiffness=300.0)
+    config = dataclasses.replace(policy.config, acting=dataclasses.replace(policy.config.acting,
+                                                                           compliance_stiffness=300.0))
     loaded = IDAGCPolicy.from_pretrained(tmp_path, config=config)
     std = torch.as_tensor(meta.stats["observation.force"]["std"], dtype=torch.float32).reshape(-1, 6)[-1]
-    torch.testing.assert_close(loaded.network.compliance.force_std, std)
-    assert not torch.allclose(loaded.network.compliance.force_std, torch.ones(6))
+    torch.testing.assert_close(loaded.network.units.force_std, std)
+    assert not torch.allclose(loaded.network.units.force_std, torch.ones(6))
 
 
 def test_intent_patch_that_does_not_divide_the_windows_is_an_error_naming_the_fix():
-    from lerobot_policy_idagc import IDAGCConfig
+    from lerobot_policy_idagc import ExtrasConfig, IDAGCConfig
 
-    with pytest.raises(ValueError, match=r"intent_patch_size \(7\) must divide.*--policy.intent_patch_size=10"):
-        IDAGCConfig(intent_patch_size=7)
+    with pytest.raises(ValueError, match=r"intent_patch_size \(7\) must divide.*--policy.extras.intent_patch_size=10"):
+        IDAGCConfig(extras=ExtrasConfig(intent_patch_size=7))
 
 
 @pytest.mark.parametrize("track_token", [True, False])
@@ -310,7 +319,7 @@ def test_the_action_sees_where_the_hand_is_only_through_the_track_token(syntheti
                                                                         load_training_batch, track_token):
     """The HIE works in a frame relative to the hand's newest sample, so moving the whole hand track
     leaves Z unchanged; the track token is what tells the action decoder where the hand is."""
-    policy, pre, _, _ = build_tiny_policy(synthetic_dataset_root, use_track_token=track_token)
+    policy, pre, _, _ = build_tiny_policy(synthetic_dataset_root, extras={"use_track_token": track_token})
     obs = pre(_observation(load_training_batch(synthetic_dataset_root, policy.config)[0]))
     moved = dict(obs)
     moved["observation.human"] = obs["observation.human"].clone()
@@ -323,12 +332,11 @@ def test_the_action_sees_where_the_hand_is_only_through_the_track_token(syntheti
     assert (changed > 1e-4) == track_token, changed
 
 
-@pytest.mark.parametrize("mask", [True, False])
 def test_in_autonomous_work_the_action_ignores_the_hand(synthetic_dataset_root, build_tiny_policy,
-                                                        load_training_batch, mask):
-    """A different hand track (position and motion) changes the action in remote cooperation, and in
-    autonomous work only without the mask."""
-    policy, pre, _, _ = build_tiny_policy(synthetic_dataset_root, mask_human_when_autonomous=mask)
+                                                        load_training_batch):
+    """A different hand track (position and motion) changes the action in remote cooperation, not in
+    autonomous work."""
+    policy, pre, _, _ = build_tiny_policy(synthetic_dataset_root)
     obs = pre(_observation(load_training_batch(synthetic_dataset_root, policy.config)[0]))
     other = dict(obs, **{"observation.human": obs["observation.human"].flip(0)})  # another sample's hand
     network, b = policy.network.eval(), obs["observation.state"].shape[0]
@@ -339,7 +347,7 @@ def test_in_autonomous_work_the_action_ignores_the_hand(synthetic_dataset_root, 
             a, a_other = (network(o, mode_override=modes, sample_z=False).actions for o in (obs, other))
             changed[name] = (a - a_other).abs().max().item()
     assert changed["remote"] > 1e-4
-    assert (changed["autonomous"] < 1e-6) == mask, changed
+    assert changed["autonomous"] < 1e-6, changed
 
 
 def test_the_track_token_reads_the_hand_relative_to_the_end_effector(synthetic_dataset_root, build_tiny_policy,
@@ -350,49 +358,9 @@ def test_the_track_token_reads_the_hand_relative_to_the_end_effector(synthetic_d
     network, shift = policy.network, torch.tensor([0.05, -0.03, 0.02])
     moved = dict(obs)
     moved["observation.state"] = obs["observation.state"].clone()
-    moved["observation.state"][:, 7:10] += shift / network.action_anchor.state_std[:3]
+    moved["observation.state"][:, 7:10] += shift / network.units.state_std[:3]
     moved["observation.human"] = obs["observation.human"].clone()
-    moved["observation.human"][..., :3] += shift / network.intent_frame.track_std[:3]
+    moved["observation.human"][..., :3] += shift / network.units.track_std[:3]
     torch.testing.assert_close(network.track_token_input(moved), network.track_token_input(obs), rtol=0, atol=1e-4)
     hand_only = dict(moved, **{"observation.state": obs["observation.state"]})
     assert (network.track_token_input(hand_only) - network.track_token_input(obs))[:, :3].abs().min() > 0.1
-
-
-def test_bad_goal_and_schedule_settings_are_errors_naming_the_fix():
-    from lerobot_policy_idagc import IDAGCConfig
-
-    with pytest.raises(ValueError, match="goal head.*--policy.goal_weight=0"):
-        IDAGCConfig(goal_weight=1.0, action_anchor_state_indices=[], action_offset_scales=[])
-    with pytest.raises(ValueError, match="goal_weight must be >= 0"):
-        IDAGCConfig(goal_weight=-1.0)
-    with pytest.raises(ValueError, match="cosine_lr_warmup_steps"):
-        IDAGCConfig(cosine_lr_warmup_steps=-5)
-
-
-def test_cosine_schedule_warms_up_then_anneals_to_zero_at_the_last_step():
-    from lerobot_policy_idagc import IDAGCConfig
-
-    assert IDAGCConfig(cosine_lr_warmup_steps=None).get_scheduler_preset() is None
-    optimizer = torch.optim.AdamW([torch.nn.Parameter(torch.zeros(1))], lr=3e-4)
-    scheduler = IDAGCConfig(cosine_lr_warmup_steps=10).get_scheduler_preset().build(optimizer, num_training_steps=100)
-    lrs = []
-    for _ in range(100):
-        lrs.append(optimizer.param_groups[0]["lr"])
-        optimizer.step()
-        scheduler.step()
-    assert lrs[0] == 0 and lrs[5] == pytest.approx(1.5e-4) and lrs[10] == pytest.approx(3e-4)
-    assert all(a >= b for a, b in zip(lrs[10:], lrs[11:])) and lrs[-1] < 1e-6
-
-
-def test_the_goal_head_trains_only_where_the_goal_is_labelled(recorded_dataset, build_tiny_policy, load_training_batch):
-    repo_id, root = recorded_dataset
-    policy, pre, _, _ = build_tiny_policy(root, repo_id=repo_id, goal_weight=1.0)
-    batch = pre(load_training_batch(root, policy.config, batch_size=16, repo_id=repo_id)[0])
-    policy.train()
-    losses = {}
-    for name, mask in (("labelled", batch["intent.goal_mask"]), ("unlabelled", torch.zeros_like(batch["intent.goal_mask"]))):
-        torch.manual_seed(0)
-        losses[name] = policy.forward({**batch, "intent.goal_mask": mask})[0].item()
-    assert losses["labelled"] > losses["unlabelled"]
-    policy.eval()
-    assert policy.network(batch, sample_z=False).goal is None  # acting never pays for the goal head

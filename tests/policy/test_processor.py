@@ -4,7 +4,7 @@ import pytest
 import torch
 from lerobot.processor import PolicyProcessorPipeline
 
-from lerobot_policy_idagc.network import TASK_EMBEDDING_KEY
+from lerobot_policy_idagc.keys import TASK_EMBEDDING as TASK_EMBEDDING_KEY
 from lerobot_policy_idagc.processor_idagc import TaskEmbeddingProcessorStep, make_idagc_pre_post_processors
 
 

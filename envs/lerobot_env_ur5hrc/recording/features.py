@@ -4,6 +4,8 @@ Every feature carries `names`; the 100 Hz windows also carry an `info` dict (rat
 units) that LeRobot keeps verbatim in meta/info.json, so the timing of a window travels with the data.
 """
 
+from ..tasks.base import MODE_AUTONOMOUS, MODE_PHYSICAL, MODE_REMOTE
+
 DATASET_FPS = 10
 SENSOR_RATE_HZ = 100
 FUTURE_LENGTH = 100  # T_fut: 1.0 s of 100 Hz future
@@ -21,11 +23,9 @@ HISTORY_KEYS = ("observation.force", "observation.motion", "observation.human")
 FUTURE_KEY = "intent.future"
 FUTURE_MASK_KEY = "intent.future_mask"
 MODE_KEY = "intent.mode"
-GOAL_KEY = "intent.goal"
-GOAL_MASK_KEY = "intent.goal_mask"
-LABEL_KEYS = (FUTURE_KEY, FUTURE_MASK_KEY, MODE_KEY, GOAL_KEY, GOAL_MASK_KEY)
+LABEL_KEYS = (FUTURE_KEY, FUTURE_MASK_KEY, MODE_KEY)
 
-MODE_NAMES = {0: "autonomous", 1: "remote cooperation", 2: "physical interaction"}
+MODE_NAMES = {MODE_AUTONOMOUS: "autonomous", MODE_REMOTE: "remote cooperation", MODE_PHYSICAL: "physical interaction"}
 
 
 def _history_window(t_obs: int, names: list[str], frame: str, units: str, content: str) -> dict:
@@ -75,20 +75,6 @@ def label_features(t_fut: int = FUTURE_LENGTH) -> dict:
             "shape": (1,),
             "names": ["mode"],
             "info": {"content": "collaboration mode", "values": {str(k): v for k, v in MODE_NAMES.items()}},
-        },
-        GOAL_KEY: {
-            "dtype": "float32",
-            "shape": (3,),
-            "names": ["x", "y", "z"],
-            "info": {"frame": "robot base", "units": "m",
-                     "content": "where the current phase takes the TCP when the cameras show it (the marked goal, "
-                                "the named object, the slot); 0 where intent.goal_mask is 0"},
-        },
-        GOAL_MASK_KEY: {
-            "dtype": "float32",
-            "shape": (1,),
-            "names": ["valid"],
-            "info": {"content": "1 where intent.goal holds a goal, 0 where the human's hand leads or none is in view"},
         },
     }
 

@@ -10,12 +10,12 @@ import gymnasium as gym
 import numpy as np
 
 from ..tasks.base import MODE_PHYSICAL
-from .features import CAMERA_KEYS, GOAL_KEY, GOAL_MASK_KEY, MODE_KEY, MODE_NAMES
+from .features import CAMERA_KEYS, MODE_KEY, MODE_NAMES
 
 
 @dataclass
 class Episode:
-    instruction: str
+    instruction: str  # the first one; each frame's "task" holds the instruction in force at that frame
     frames: list[dict] = field(default_factory=list)
     success: bool = False
     # Frames whose window first holds samples after a change of the human's intent (privileged, sim only).
@@ -52,10 +52,6 @@ def dataset_frame(observation: dict, info: dict, action: np.ndarray) -> dict:
         frame[f"observation.{name}"] = np.array(observation[name], dtype=np.float32)
     frame["action"] = np.array(action, dtype=np.float32)
     frame[MODE_KEY] = np.array([collaboration_mode(info)], dtype=np.int64)
-    goal = np.asarray(info.get("scene_goal", np.full(3, np.nan)), dtype=np.float32)
-    known = bool(np.isfinite(goal).all())
-    frame[GOAL_KEY] = goal if known else np.zeros(3, np.float32)
-    frame[GOAL_MASK_KEY] = np.array([float(known)], dtype=np.float32)
     return frame
 
 
@@ -79,7 +75,9 @@ def run_episode(env: gym.Env, expert, seed: int, action_noise: float = 0.0, sett
     steps_after_success = None  # counts the settling steps once the episode succeeded
     while True:
         action = np.asarray(expert(observation), dtype=np.float32)
-        episode.frames.append(dataset_frame(observation, info, action))
+        frame = dataset_frame(observation, info, action)
+        frame["task"] = task_instruction(env)  # the instruction in force now: a task may change it (WritingAssist)
+        episode.frames.append(frame)
         executed = action.copy()
         if action_noise > 0 and collaboration_mode(info) == MODE_PHYSICAL:
             executed[:3] += rng.normal(0.0, action_noise, 3).astype(np.float32)

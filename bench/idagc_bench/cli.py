@@ -1,0 +1,475 @@
+"""`idagc-report`: record -> train -> evaluate -> intent and pHRI comparisons -> report/index.md, results.json.
+
+    idagc-report --quick                    # CPU-sized, ~10 min on 2 cores
+    idagc-report --size cpu --ablations     # IDAGC, ACT and the three ablations on 2 cores
+    idagc-report --size full --device cuda  # the GPU-sized run, same stages
+    idagc-report --size cpu --repeat-seeds 1001  # IDAGC trained with a second seed: run-to-run spread
+
+Every stage is a real CLI call (`ur5hrc-record`, `lerobot-train`,
+`lerobot-eval`) or an in-process evaluation, logged in OUT/commands.json with
+its log file. One episode split (OUT/split.json) serves every stage: the
+policies and the intent baselines train on its train episodes only. A stage
+whose output exists is not run again, so an interrupted report resumes where it
+stopped (`--fresh` starts over).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+from tqdm.auto import tqdm
+
+from . import plots
+from .intent_data import episode_profiles, read_manifest, split_episodes
+from .results import build_results, write_results
+from .runner import Runner, StageFailed
+from .sizes import (ABLATIONS, METHODS, PAPER_ACTING_FLAGS, PAPER_ACTING_ROW, SIZES, TASKS, TRAIN_SEED, RunSize,
+                    seed_row, slug)
+from .train_log import parse_train_log
+
+REPO_ID = "local/ur5hrc_report"
+TEST_FRACTION, SPLIT_SEED = 0.2, 0
+INTENT_METHOD = "IDAGC"  # the method whose checkpoint the intent and pHRI stages read
+INTENT_ROW, HIE_ALONE_ROW = "IDAGC (HIE)", "HIE alone (baselines' training)"
+
+
+def stage_record(runner: Runner, size: RunSize, out: Path) -> Path:
+    root = out / "data"
+    wanted = size.episodes_per_task * len(size.record_tasks)
+    manifest = read_manifest(root)
+    if manifest and manifest.get("action_noise", 0.0) != size.action_noise:
+        raise StageFailed(f"stage 'record': {root} was recorded with action noise {manifest.get('action_noise', 0.0)} m, "
+                          f"this size records {size.action_noise} m: pass --fresh to record it again")
+    if manifest and manifest.get("settle_steps", 0) != size.settle_steps:
+        raise StageFailed(f"stage 'record': {root} was recorded with {manifest.get('settle_steps', 0)} settle steps, "
+                          f"this size records {size.settle_steps}: pass --fresh to record it again")
+    have = len(manifest["episodes"]) if manifest else 0
+    if have >= wanted:
+        return root
+    args = ["ur5hrc-record", "--task", *size.record_tasks, "--episodes", str(wanted - have), "--root", str(root),
+            "--repo-id", REPO_ID, "--human-profile", "mixed", "--seed", str(size.record_seed),
+            "--image-size", str(size.image_size), "--video" if size.video else "--no-video",
+            "--action-noise", str(size.action_noise), "--settle-steps", str(size.settle_steps)]
+    if root.exists():
+        args.append("--resume")
+    runner.run("record", args)
+    return root
+
+
+def stage_split(runner: Runner, size: RunSize, out: Path, root: Path) -> dict:
+    """OUT/split.json, recomputed from the dataset each run (cheap) and rewritten only when it changes."""
+    path = out / "split.json"
+    try:
+        split = split_episodes(episode_profiles(root), TEST_FRACTION, SPLIT_SEED, size.held_out_profile)
+    except ValueError as err:  # too few episodes to train on: say so like a failed command
+        raise StageFailed(f"stage 'split' failed: {err}") from err
+    if not path.is_file() or json.loads(path.read_text()) != split:
+        path.write_text(json.dumps(split, indent=1) + "\n")
+        runner.note("split", f"in-process: split_episodes of {root} ({len(split['train_episodes'])} train, "
+                             f"{len(split['test_episodes'])} test, {len(split['held_out_episodes'])} held out) "
+                             f"-> {path}", 0.0)
+    return split
+
+
+def _trained_episodes(checkpoint: Path) -> list[int] | None:
+    config = checkpoint / "train_config.json"
+    return json.loads(config.read_text())["dataset"].get("episodes") if config.is_file() else None
+
+
+def _drop_results_of(out: Path, method: str) -> None:
+    """Remove a method's run dir and everything computed from its checkpoint, so none of it outlives a retraining."""
+    stale = [out / "train" / slug(method), out / "eval" / slug(method)]
+    if method == INTENT_METHOD:
+        stale += [out / "eval" / slug(PAPER_ACTING_ROW), out / "intent.json", out / "phri.json"]
+    for path in stale:
+        if path.is_dir():
+            shutil.rmtree(path)
+        elif path.exists():
+            path.unlink()
+
+
+def stage_train(runner: Runner, size: RunSize, out: Path, root: Path, method: str, device: str,
+                train_episodes: list[int], seed: int = TRAIN_SEED) -> Path:
+    """A checkpoint trained on exactly `train_episodes`: one from an earlier run is kept only if it was."""
+    row = seed_row(method, seed)
+    run_dir = out / "train" / slug(row)
+    checkpoint = run_dir / "checkpoints" / "last" / "pretrained_model"
+    if (checkpoint / "model.safetensors").is_file():
+        trained_on = _trained_episodes(checkpoint)
+        if trained_on == train_episodes:
+            return checkpoint
+        runner.note(f"drop_{slug(row)}", f"retrain {row}: its checkpoint trained on episodes "
+                                         f"{trained_on or 'all'}, not split.json's train episodes", 0.0)
+    _drop_results_of(out, row)  # also an unfinished run's dir: lerobot-train wants a new one
+    runner.run(f"train_{slug(row)}", [
+        "lerobot-train", *size.train_flags(method), f"--dataset.repo_id={REPO_ID}", f"--dataset.root={root}",
+        f"--dataset.episodes=[{','.join(map(str, train_episodes))}]",
+        "--dataset.use_imagenet_stats=false", f"--output_dir={run_dir}", f"--steps={size.train_steps}",
+        f"--batch_size={size.batch_size}", "--num_workers=0" if device == "cpu" else "--num_workers=4",
+        f"--save_freq={size.train_steps}", f"--log_freq={max(1, size.train_steps // 30)}",
+        "--policy.push_to_hub=false", f"--policy.device={device}", "--wandb.enable=false", f"--seed={seed}",
+    ], threads=size.train_threads if device == "cpu" else None)
+    return checkpoint
+
+
+def stage_eval(runner: Runner, size: RunSize, out: Path, checkpoint: Path, method: str, device: str,
+               policy_flags: tuple[str, ...] = ()) -> dict:
+    """{task: {"success": %, "progress": %, "episodes": n}} of one trained method, from lerobot-eval's eval_info.json.
+
+    progress is the mean over episodes of the share of the task's stages reached: the env's reward is that
+    share, so lerobot-eval's avg_max_reward is it. `policy_flags` override the checkpoint's config.
+    """
+    results = {}
+    for task in TASKS:
+        eval_dir = out / "eval" / slug(method) / task
+        info_path = eval_dir / "eval_info.json"
+        if not info_path.is_file():
+            if eval_dir.exists():
+                shutil.rmtree(eval_dir)
+            runner.run(f"eval_{slug(method)}_{task}", [
+                "lerobot-eval", f"--policy.path={checkpoint}", "--env.type=ur5_hrc", f"--env.task={task}",
+                f"--env.image_size={size.image_size}", f"--eval.n_episodes={size.eval_episodes}",
+                f"--eval.batch_size={size.eval_batch_size}", "--eval.use_async_envs=false", f"--policy.device={device}",
+                f"--seed={size.eval_seed}", f"--output_dir={eval_dir}", *policy_flags,
+                *([f"--env.episode_length={size.eval_episode_length}"] if size.eval_episode_length else []),
+            ])
+        overall = json.loads(info_path.read_text())["overall"]
+        results[task] = {"success": overall["pc_success"], "progress": 100.0 * overall["avg_max_reward"],
+                         "episodes": overall["n_episodes"]}
+    return results
+
+
+def stage_methods(runner: Runner, size: RunSize, out: Path, root: Path, split: dict,
+                  device: str) -> tuple[dict, dict]:
+    """Train and evaluate every method of the run: ({method: checkpoint}, {method: stage_eval's results})."""
+    checkpoints, evaluations = {}, {}
+    for method in tqdm(size.methods, desc="methods", unit="method", leave=False):
+        checkpoints[method] = stage_train(runner, size, out, root, method, device, split["train_episodes"])
+        evaluations[method] = stage_eval(runner, size, out, checkpoints[method], method, device)
+        if method == INTENT_METHOD and size.eval_paper_acting:
+            evaluations[PAPER_ACTING_ROW] = stage_eval(runner, size, out, checkpoints[method], PAPER_ACTING_ROW,
+                                                       device, PAPER_ACTING_FLAGS)
+    for seed in size.repeat_seeds:
+        row = seed_row(INTENT_METHOD, seed)
+        checkpoints[row] = stage_train(runner, size, out, root, INTENT_METHOD, device, split["train_episodes"], seed)
+        evaluations[row] = stage_eval(runner, size, out, checkpoints[row], row, device)
+    return checkpoints, evaluations
+
+
+def stage_intent(runner: Runner, size: RunSize, out: Path, root: Path, split: dict, checkpoint: Path,
+                 device: str) -> dict:
+    """Table II on split.json: every predictor trains on its train episodes and is scored on the test episodes
+    and, as their own slice, the held-out profile's episodes."""
+    result_path = out / "intent.json"
+    if result_path.is_file() and json.loads(result_path.read_text()).get("split") == split:
+        return json.loads(result_path.read_text())
+    from .baselines import ALL_BASELINES
+    from .hie import HIEPredictor
+    from .hie_alone import HIEAlone
+    from .intent_data import load_intent_set
+    from .intent_eval import evaluate, predict
+
+    start = time.time()
+    data = load_intent_set(root)
+    train, test = data.of_episodes(split["train_episodes"]), data.of_episodes(split["test_episodes"])
+    held_out = data.of_episodes(split["held_out_episodes"])
+    predictors = {INTENT_ROW: HIEPredictor(checkpoint, REPO_ID, root, device),
+                  HIE_ALONE_ROW: HIEAlone(epochs=size.intent_epochs, batch_size=64)}
+    for name, cls in ALL_BASELINES.items():
+        predictors[name] = cls() if name == "constant_velocity" else cls(epochs=size.intent_epochs)
+    scored = data.of_episodes(split["test_episodes"] + split["held_out_episodes"])
+    rows = evaluate(predictors, train, scored, split["held_out_profile"])
+    example = _intent_example(test, predictors, predict)
+    runner.note("intent", f"in-process: Table II on {root}, episodes of {out / 'split.json'}", time.time() - start)
+    result = {"rows": rows, "train_frames": len(train), "test_frames": len(test), "held_out_frames": len(held_out),
+              "example": example, "split": split}
+    result_path.write_text(json.dumps(result, indent=1) + "\n")
+    return result
+
+
+def stage_phri(runner: Runner, size: RunSize, out: Path, checkpoint: Path, device: str) -> dict:
+    """Fig. 5: IDAGC vs full-time admittance vs role switching in closed loop on PHRIObstacle, held-out seeds."""
+    result_path = out / "phri.json"
+    if not result_path.is_file():
+        from .phri_eval import run_phri_comparison
+
+        start = time.time()
+        seeds = range(size.eval_seed, size.eval_seed + size.phri_seeds_per_profile)
+        result = run_phri_comparison(checkpoint, seeds, list(size.phri_profiles), device, with_expert=True,
+                                     max_steps=size.eval_episode_length)
+        runner.note("phri", f"in-process: run_phri_comparison({checkpoint}, seeds {seeds.start}..{seeds.stop - 1}, "
+                            f"profiles {', '.join(size.phri_profiles)})", time.time() - start)
+        result_path.write_text(json.dumps(result) + "\n")
+    return json.loads(result_path.read_text())
+
+
+def _intent_example(test, predictors: dict, predict) -> dict:
+    """The first test frame right after an intent change (else the first physical one), for Fig. 4d."""
+    candidates = np.flatnonzero(test.after_change) if test.after_change.any() else np.flatnonzero(test.mode == 2)
+    i = int(candidates[0]) if len(candidates) else 0
+    one = test.subset(np.array([i]))
+    return {
+        "row": int(test.index[i]), "episode": int(test.episode[i]),
+        "history": test.X[i, :, :3].tolist(), "true": test.Y[i, :, :3].tolist(),
+        "predictions": {name: predict(p, one)[0][0, :, :3].tolist() for name, p in predictors.items()},
+    }
+
+
+def _fmt(v) -> str:
+    return f"{v:.2f}" if isinstance(v, float) else str(v)
+
+
+def _table(rows: list[dict], columns: list[str]) -> str:
+    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+    lines += ["| " + " | ".join(_fmt(r.get(c, "")) for c in columns) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def _held_out_section(intent: dict, columns: list[str]) -> str:
+    """Table II rows of the profile held out of training, or why there are none."""
+    from .intent_eval import held_out_slice
+
+    split = intent["split"]
+    profile, episodes = split["held_out_profile"], split["held_out_episodes"]
+    if not profile:
+        return "No human profile was held out of training in this run."
+    if not episodes:
+        return f"Skipped: the dataset has no episode of the held-out profile {profile} (too few episodes recorded)."
+    rows = [r for r in intent["rows"] if r["slice"] == held_out_slice(profile)]
+    return (f"No policy or baseline trained on the {profile} human profile (episodes {episodes}, "
+            f"{intent['held_out_frames']} frames), so this slice measures generalisation to an unseen human.\n\n"
+            + _table(rows, columns))
+
+
+def seed_spread(results: dict, seeds: tuple[int, ...]) -> list[dict]:
+    """One row per task: IDAGC's mean over its training seeds and their range, from {row: {task: %}}."""
+    per_seed = [results[seed_row(INTENT_METHOD, s)] for s in seeds]
+    return [{"task": t.removesuffix("-v0"), "seeds": ", ".join(map(str, seeds)),
+             "mean": round(float(np.mean([r[t] for r in per_seed])), 1),
+             "min": min(r[t] for r in per_seed), "max": max(r[t] for r in per_seed)} for t in TASKS]
+
+
+def _seed_section(success: dict, size: RunSize) -> str:
+    if not size.repeat_seeds:
+        return ""
+    seeds = (TRAIN_SEED, *size.repeat_seeds)
+    return (f"IDAGC trained with {len(seeds)} seeds (`--seed` of lerobot-train; same data, steps and batch): "
+            f"success % over them. A difference between rows smaller than this range is run-to-run noise.\n\n"
+            + _table(seed_spread(success, seeds), ["task", "seeds", "mean", "min", "max"]) + "\n")
+
+
+def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, evaluations: dict, intent: dict,
+                 phri: dict) -> Path:
+    from lerobot_env_ur5hrc.tasks import TASKS as TASK_RULES
+
+    from .intent_eval import held_out_slice, ratio_to_best_baseline
+    from .phri_eval import markdown_table, plot_phri
+
+    report_dir.mkdir(parents=True, exist_ok=True)
+    manifest = read_manifest(root) or {"episodes": []}
+    train_log = out / "logs" / "train_idagc.log"
+    train_rows = parse_train_log(train_log) if train_log.is_file() else []
+    if train_rows:
+        plots.loss_curve(train_rows, report_dir / "train_loss.png")
+    success, progress = ({m: {t: r[key] for t, r in per_task.items()} for m, per_task in evaluations.items()}
+                         for key in ("success", "progress"))
+    stage_rows = [{"task": t.removesuffix("-v0"), "stages": " → ".join(TASK_RULES[t.removesuffix("-v0")].stages)}
+                  for t in TASKS]
+    plots.success_bars(success, report_dir / "success.png")
+    ex = intent["example"]
+    plots.intent_around_change(
+        np.array(ex["true"]), {k: np.array(v) for k, v in ex["predictions"].items()}, np.array(ex["history"]),
+        report_dir / "intent_example.png", f"test episode {ex['episode']}, dataset row {ex['row']}")
+
+    plot_phri(phri["traces"], report_dir / "phri.png")
+    episodes = manifest["episodes"]
+    per_task = {}
+    for e in episodes:
+        per_task.setdefault(e["task"], []).append(e)
+    dataset_rows = [{"task": t, "episodes": len(es), "frames": sum(e["frames"] for e in es),
+                     "profiles": ", ".join(sorted({e["human_profile"] for e in es}))} for t, es in per_task.items()]
+    metric_cols = ["method", "slice", "frames", "e_avg_mm", "e_max_mm", "ade_0.1s_mm", "fde_0.1s_mm", "ade_0.5s_mm",
+                   "fde_0.5s_mm", "ade_1s_mm", "fde_1s_mm", "min_ade_1s_mm"]
+    main_slices = [r for r in intent["rows"] if r["slice"] in ("all", "after intent change")]
+    profile_rows = [r for r in intent["rows"] if r["slice"].startswith("profile")]
+    split = intent["split"]
+    held_out = held_out_slice(split["held_out_profile"]) if split["held_out_profile"] else None
+    in_distribution = [r for r in intent["rows"] if r["slice"] != held_out]
+    baselines = sorted({r["method"] for r in intent["rows"]} - {INTENT_ROW, HIE_ALONE_ROW})
+    ratios = {name: ratio_to_best_baseline(in_distribution, name, baselines=baselines)
+              for name in (INTENT_ROW, HIE_ALONE_ROW)}
+    commands = json.loads((out / "commands.json").read_text()) if (out / "commands.json").is_file() else []
+    last_loss = train_rows[-1] if train_rows else {}
+
+    text = f"""# IDAGC report ({size.name} run)
+
+Written by `idagc-report --size {size.name}` on {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())};
+methods: {", ".join(size.methods)}.
+Outputs and logs: `{out}`. Every number below comes from the commands listed at the end.
+
+## Dataset
+
+`ur5hrc-record`, mixed human profiles, seeds from {size.record_seed}, {size.image_size} px cameras,
+DART action noise {size.action_noise} m (the expert's executed set-points are perturbed, its own actions recorded),
+{size.settle_steps} expert steps recorded after each success.
+
+{_table(dataset_rows, ["task", "episodes", "frames", "profiles"])}
+
+Episodes split whole (`{out / "split.json"}`, seed {split["seed"]}): {len(split["train_episodes"])} train,
+{len(split["test_episodes"])} test, {len(split["held_out_episodes"])} of the held-out profile
+({split["held_out_profile"] or "none"}). Every policy and intent baseline trains on the train episodes only.
+
+## Training
+
+`lerobot-train --policy.type=idagc --dataset.episodes=<train episodes>`, {size.train_steps} steps,
+batch {size.batch_size}.
+Last logged: {", ".join(f"{k} {v:.4g}" for k, v in last_loss.items() if k != "step")} at step {last_loss.get("step", "-")}.
+
+![losses](train_loss.png)
+
+## Task success (`lerobot-eval`, {size.eval_episodes} episodes per task, seeds from {size.eval_seed}, in %)
+
+Every method trained with the same data, steps and batch size. "{PAPER_ACTING_ROW}" is IDAGC's checkpoint
+acting in physical interaction as the paper does, on the temporal ensemble of the action head's set-points
+(`{" ".join(PAPER_ACTING_FLAGS)}`). The ablations, where run (`--ablations`), train IDAGC with one part removed:
+{"; ".join(f'"{m}" `{" ".join(METHODS[m][1:])}`' for m in ABLATIONS)} ("no FiLM" is BAKU-like).
+
+{_table([{"method": m, **{t.removesuffix("-v0"): v for t, v in s.items()}} for m, s in success.items()],
+         ["method", *(t.removesuffix("-v0") for t in TASKS)])}
+
+{_seed_section(success, size)}
+![success](success.png)
+
+Progress: the share of a task's stages an episode reached, mean over the episodes, in % (the env's reward is
+that share; lerobot-eval's `avg_max_reward`). It shows how far a policy gets where it does not succeed.
+
+{_table([{"method": m, **{t.removesuffix("-v0"): v for t, v in p.items()}} for m, p in progress.items()],
+         ["method", *(t.removesuffix("-v0") for t in TASKS)])}
+
+{_table(stage_rows, ["task", "stages"])}
+
+## Intent estimation (the paper's Table II)
+
+Frames of the test episodes ({intent["test_frames"]} test, {intent["train_frames"]} train frames; the held-out
+profile's episodes are apart, below).
+Errors in mm: e_avg / e_max over every valid future step (100 Hz, 1 s horizon); ADE/FDE at 0.1, 0.5, 1.0 s;
+minADE over 20 samples where the method samples. "after intent change": frames within 1 s after the scripted
+human changed intent.
+
+{_table(main_slices, metric_cols)}
+
+e_avg / best baseline e_avg (goals: <= 0.33 overall, <= 0.13 after intent changes):
+{chr(10).join(f"- {name}: " + ", ".join(f"{k} {v:.2f}" for k, v in sorted(r.items())) for name, r in ratios.items() if r)}
+
+"{HIE_ALONE_ROW}" is the policy's HIE architecture trained on its own, with the baselines' inputs, loop
+and {size.intent_epochs} epochs (batch 64): it separates the architecture from the joint training budget of the policy.
+
+Per human profile:
+
+{_table(profile_rows, ["method", "slice", "frames", "e_avg_mm", "e_max_mm", "ade_1s_mm", "fde_1s_mm"])}
+
+Held-out human profile:
+
+{_held_out_section(intent, metric_cols)}
+
+![intent example](intent_example.png)
+
+## Physical interaction quality (the paper's Fig. 5)
+
+Closed loop on PHRIObstacle-v0, seeds {phri["seeds"][0]}..{phri["seeds"][-1]} per profile (never recorded).
+theta, I_ASST and mu over the physical-interaction phase at 100 Hz, W (signed: negative when the robot drags
+the human) over the whole episode; "expert (privileged)" reads the human's hidden intent and is a reference.
+IDAGC acts in physical interaction with three inference-only switches: x, y, z set-points from the HIE's
+predicted hand trajectory (`--policy.acting.intent_setpoint_lookahead_s`), moved by the human's push over a stiffness
+(`--policy.acting.compliance_stiffness`), and the newest chunk instead of the temporal ensemble
+(`--policy.acting.newest_chunk_in_physical`). The "IDAGC without ..." rows are the same checkpoint with one switch off,
+"paper acting" with all three off; the defaults were chosen on seeds from 200000, which this table never uses.
+Goals: IDAGC theta < 60 deg, mu > 0.8, W <= 0.5x full-time admittance.
+
+{markdown_table([r for r in phri["rows"] if r["profile"] == "all"])}
+
+Per profile:
+
+{markdown_table([r for r in phri["rows"] if r["profile"] != "all"])}
+
+![pHRI](phri.png)
+
+## Commands
+
+{_table(commands, ["stage", "seconds", "exit_code", "command"])}
+"""
+    path = report_dir / "index.md"
+    path.write_text(text)
+    write_results(report_dir / "results.json", build_results(size, evaluations, intent, phri, TRAIN_SEED))
+    return path
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="idagc-report", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--size", choices=sorted(SIZES), default="full", help="run size (default: full)")
+    parser.add_argument("--quick", action="store_const", const="quick", dest="size", help="same as --size quick")
+    parser.add_argument("--out", type=Path, default=None, help="work directory (default: outputs/report-<size>)")
+    parser.add_argument("--report-dir", type=Path, default=Path("report"), help="where index.md and PNGs go")
+    parser.add_argument("--device", default="cpu", help="torch device for training and evaluation")
+    parser.add_argument("--ablations", action="store_true",
+                        help="also train and evaluate IDAGC without HIE, force or FiLM (--size full always does)")
+    parser.add_argument("--repeat-seeds", type=_seed_list, default=None, metavar="N,N",
+                        help=f"also train IDAGC with these lerobot-train seeds (the first run's is {TRAIN_SEED}), "
+                             "each its own row, and report the spread over seeds")
+    parser.add_argument("--fresh", action="store_true", help="delete the work directory first")
+    return parser
+
+
+def _seed_list(text: str) -> tuple[int, ...]:
+    try:
+        return tuple(int(s) for s in text.split(",") if s.strip())
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected comma-separated integer seeds, got {text!r}") from None
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    size = SIZES[args.size].with_ablations() if args.ablations else SIZES[args.size]
+    if args.repeat_seeds is not None:
+        try:
+            size = replace(size, repeat_seeds=args.repeat_seeds)
+        except ValueError as err:
+            parser.error(str(err))
+    out = args.out or Path("outputs") / f"report-{size.name}"
+    if args.fresh and out.exists():
+        shutil.rmtree(out)
+    runner = Runner(out)
+    with tqdm(total=6, desc="idagc-report", unit="stage") as bar:
+
+        def stage(name, fn, *fn_args):
+            bar.set_postfix_str(name)
+            result = fn(*fn_args)
+            bar.update()
+            return result
+
+        try:
+            root = stage("record", stage_record, runner, size, out)
+            split = stage("split", stage_split, runner, size, out, root)
+            checkpoints, evaluations = stage("train + eval", stage_methods, runner, size, out, root, split,
+                                             args.device)
+            checkpoint = checkpoints[INTENT_METHOD]
+            intent = stage("intent", stage_intent, runner, size, out, root, split, checkpoint, args.device)
+            phri = stage("pHRI", stage_phri, runner, size, out, checkpoint, args.device)
+            path = stage("write", write_report, args.report_dir, out, size, root, evaluations, intent, phri)
+        except StageFailed as err:
+            print(f"idagc-report: {err}", file=sys.stderr)
+            return 1
+    print(f"report written to {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

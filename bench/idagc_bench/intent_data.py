@@ -1,0 +1,111 @@
+"""The intent-estimation test bed of a recorded dataset: X, Y and the groups the report slices by.
+
+X is what the HIE and every baseline see (the policy's eq. 1 gating, `intent_windows`), Y the
+`intent.future` label. Per-episode facts (human profile, frames where the
+scripted human changed intent) come from the recorder's side file
+`meta/ur5hrc_recording.json` when the dataset has one; a dataset without it
+(a real robot's) is evaluated overall only.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+from lerobot_policy_idagc.intent import gated_intent_input
+
+from .frame_table import episode_split, load_columns
+
+MANIFEST = Path("meta/ur5hrc_recording.json")
+FPS = 10
+AFTER_CHANGE_S = 1.0
+KEYS = ["observation.human", "observation.force", "intent.future", "intent.future_mask",
+        "intent.mode", "episode_index", "frame_index"]
+
+
+@dataclass
+class IntentSet:
+    X: np.ndarray  # (N, T_obs, 12)
+    Y: np.ndarray  # (N, T_fut, 6)
+    mask: np.ndarray  # (N, T_fut)
+    mode: np.ndarray  # (N,)
+    episode: np.ndarray  # (N,)
+    index: np.ndarray  # (N,) dataset row index, to fetch full frames for the policy
+    profile: np.ndarray  # (N,) str, "" when unknown
+    after_change: np.ndarray  # (N,) bool: within AFTER_CHANGE_S after an intent change
+
+    def subset(self, keep: np.ndarray) -> "IntentSet":
+        return IntentSet(**{name: getattr(self, name)[keep] for name in self.__dataclass_fields__})
+
+    def of_episodes(self, episodes) -> "IntentSet":
+        return self.subset(np.isin(self.episode, np.asarray(episodes, dtype=np.int64)))
+
+    def __len__(self) -> int:
+        return len(self.X)
+
+
+def intent_windows(human, force, mode) -> np.ndarray:
+    """(N, T_obs, 6) human and force windows and (N,) modes -> X (N, T_obs, 12), gated as the policy gates it."""
+    as_tensor = lambda a: torch.as_tensor(np.asarray(a, np.float32))  # noqa: E731
+    mode = torch.as_tensor(np.asarray(mode).reshape(-1).astype(np.int64))
+    return gated_intent_input(mode, as_tensor(human), as_tensor(force)).numpy()
+
+
+def read_manifest(root: Path) -> dict | None:
+    """The recorder's side file of the dataset at `root`, or None for a dataset it did not record."""
+    path = Path(root) / MANIFEST
+    return json.loads(path.read_text()) if path.is_file() else None
+
+
+def _episode_facts(root: Path) -> dict[int, dict]:
+    manifest = read_manifest(root) or {"episodes": []}
+    return {e["episode_index"]: e for e in manifest["episodes"]}
+
+
+def load_intent_set(root: str | Path) -> IntentSet:
+    root = Path(root)
+    cols = load_columns(root, KEYS)
+    facts = _episode_facts(root)
+    episode, frame = cols["episode_index"], cols["frame_index"]
+    profile = np.array([facts.get(int(e), {}).get("human_profile", "") for e in episode])
+    window = int(round(AFTER_CHANGE_S * FPS))
+    after_change = np.zeros(len(episode), dtype=bool)
+    for e in np.unique(episode):
+        rows = episode == e
+        for change in facts.get(int(e), {}).get("intent_change_frames", []):
+            after_change |= rows & (frame >= change) & (frame < change + window)
+    return IntentSet(
+        X=intent_windows(cols["observation.human"], cols["observation.force"], cols["intent.mode"]),
+        Y=cols["intent.future"].astype(np.float32),
+        mask=cols["intent.future_mask"].astype(np.float32),
+        mode=cols["intent.mode"].astype(np.int64),
+        episode=episode,
+        index=np.arange(len(episode)),
+        profile=profile,
+        after_change=after_change,
+    )
+
+
+def episode_profiles(root: str | Path) -> dict[int, str]:
+    """{episode index: human profile, "" when unknown} of every episode of the dataset at `root`."""
+    episodes = np.unique(load_columns(root, ["episode_index"])["episode_index"])
+    facts = _episode_facts(Path(root))
+    return {int(e): facts.get(int(e), {}).get("human_profile", "") for e in episodes}
+
+
+def split_episodes(profiles: dict[int, str], test_fraction: float = 0.2, seed: int = 0,
+                   held_out_profile: str | None = None) -> dict:
+    """The run's one split, by whole episodes: a seeded `test_fraction` of the other profiles' episodes to test,
+    the rest to train, and every episode of `held_out_profile` to neither (its own evaluation slice)."""
+    held = sorted(e for e, p in profiles.items() if held_out_profile and p == held_out_profile)
+    rest = np.array(sorted(set(profiles) - set(held)), dtype=np.int64)
+    if len(rest) < 2:  # one episode to train on, one to test on
+        raise ValueError(f"{len(profiles)} episodes, {len(held)} of them of the held-out profile "
+                         f"{held_out_profile!r}: at least 2 others are needed (record more, or hold out no profile)")
+    test = episode_split(rest, test_fraction, seed)
+    return {"train_episodes": rest[~test].tolist(), "test_episodes": rest[test].tolist(),
+            "held_out_profile": held_out_profile, "held_out_episodes": held,
+            "test_fraction": test_fraction, "seed": seed}

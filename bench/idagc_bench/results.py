@@ -1,0 +1,106 @@
+"""results.json: every number of a report in one machine-readable file beside index.md.
+
+README's results table is made from it (`markdown_success_table`), so the numbers a user reads are the
+ones a run wrote, with the commit and command that produced them.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+SCHEMA_VERSION = 1
+INTENT_METRICS = ("e_avg_mm", "e_max_mm", "ade_0.1s_mm", "fde_0.1s_mm", "ade_0.5s_mm", "fde_0.5s_mm", "ade_1s_mm",
+                  "fde_1s_mm", "min_ade_1s_mm")
+PHRI_METRICS = ("theta_deg", "i_asst_n", "mu", "w_j", "w_pos_j", "work_j", "success_rate", "episodes")
+SEEDED_ROW = re.compile(r"^(?P<method>.*) \(seed (?P<seed>\d+)\)$")
+
+
+def commit() -> str:
+    """The commit of the code that ran, '+dirty' when the work tree had changes, 'unknown' outside git."""
+    try:
+        here = Path(__file__).parent
+        sha = subprocess.run(["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, check=True)
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=here,
+                               capture_output=True, text=True, check=True).stdout.strip()
+        return sha.stdout.strip() + ("+dirty" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def success_by_method(evaluations: dict, train_seed: int) -> dict:
+    """{row: {task: {success, progress, episodes}}} -> {method: {task: {per_seed, mean}}}, rows of one method
+    trained with other seeds ("IDAGC (seed 1001)") grouped under it."""
+    grouped: dict[str, dict[int, dict]] = {}
+    for row, per_task in evaluations.items():
+        match = SEEDED_ROW.match(row)
+        method, seed = (match["method"], int(match["seed"])) if match else (row, train_seed)
+        grouped.setdefault(method, {})[seed] = per_task
+    methods = {}
+    for method, seeds in grouped.items():
+        tasks = next(iter(seeds.values()))
+        methods[method] = {}
+        for task in tasks:
+            per_seed = {str(seed): seeds[seed][task] for seed in sorted(seeds)}
+            mean = {key: float(np.mean([r[key] for r in per_seed.values()])) for key in ("success", "progress")}
+            mean["episodes"] = int(sum(r["episodes"] for r in per_seed.values()))
+            methods[method][task] = {"per_seed": per_seed, "mean": mean}
+    return methods
+
+
+def build_results(size, evaluations: dict, intent: dict, phri: dict, train_seed: int,
+                  command: list[str] | None = None) -> dict:
+    return {
+        "schema_version": SCHEMA_VERSION,
+        "commit": commit(),
+        "command": " ".join(command if command is not None else ["idagc-report", *sys.argv[1:]]),
+        "size": size.name,
+        "seeds": {"train": [train_seed, *size.repeat_seeds], "eval_from": size.eval_seed,
+                  "record_from": size.record_seed},
+        "success": success_by_method(evaluations, train_seed),
+        "intent": [{"method": r["method"], "slice": r["slice"], "frames": r["frames"],
+                    **{k: r[k] for k in INTENT_METRICS if k in r}} for r in intent["rows"]],
+        "phri": [{"method": r["method"], "profile": r["profile"], **{k: r[k] for k in PHRI_METRICS if k in r}}
+                 for r in phri["rows"]],
+    }
+
+
+def write_results(path: Path, results: dict) -> Path:
+    path.write_text(json.dumps(results, indent=1) + "\n")
+    return path
+
+
+def markdown_success_table(results: dict) -> str:
+    """Success % per method and task: the mean over training seeds, each seed's value in brackets."""
+    methods = results["success"]
+    tasks = list(next(iter(methods.values())))
+    lines = ["| method | " + " | ".join(t.removesuffix("-v0") for t in tasks) + " |", "|---|" + "---|" * len(tasks)]
+    for method, per_task in methods.items():
+        cells = []
+        for task in tasks:
+            entry = per_task[task]
+            seeds = " / ".join(f"{r['success']:.0f}" for r in entry["per_seed"].values())
+            cells.append(f"{entry['mean']['success']:.0f}" + (f" ({seeds})" if len(entry["per_seed"]) > 1 else ""))
+        lines.append(f"| {method} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """`python -m idagc_bench.results report/results.json`: the README's success table."""
+    args = sys.argv[1:] if argv is None else argv
+    if len(args) != 1:
+        print("usage: python -m idagc_bench.results RESULTS_JSON", file=sys.stderr)
+        return 2
+    results = json.loads(Path(args[0]).read_text())
+    print(f"{markdown_success_table(results)}\n\n`{results['command']}` at {results['commit'][:12]}, "
+          f"size {results['size']}, training seeds {', '.join(map(str, results['seeds']['train']))}.")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

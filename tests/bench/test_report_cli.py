@@ -1,0 +1,163 @@
+"""`idagc-report` end to end at smoke size: every stage runs for real and every table and figure is written."""
+
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from idagc_bench.intent_data import read_manifest
+from idagc_bench.train_log import parse_train_log
+
+BIN = Path(sys.executable).parent
+REPEAT_SEEDS = ["--repeat-seeds", "1001"]  # IDAGC trained a second time, with lerobot-train --seed=1001
+
+
+def test_train_log_parser_reads_counters_and_policy_metrics(tmp_path):
+    log = tmp_path / "train.log"
+    log.write_text("noise\nINFO ot_train.py:641 step:1K smpl:16K ep:55 epch:3.04 loss:2.617 grdn:2.0 "
+                   "lr:3.0e-04 smp/s:14 bc:0.125 kl:1.036\nstep:1K without a loss\n")
+    (row,) = parse_train_log(log)
+    assert row == {"step": 1000, "loss": 2.617, "grdn": 2.0, "lr": 3.0e-4, "smp/s": 14.0, "bc": 0.125, "kl": 1.036}
+
+
+@pytest.fixture(scope="module")
+def smoke_report(tmp_path_factory):
+    work = tmp_path_factory.mktemp("report")
+    result = subprocess.run(
+        [str(BIN / "idagc-report"), "--size", "smoke", "--out", str(work / "out"), "--report-dir", str(work / "report"),
+         *REPEAT_SEEDS], capture_output=True, text=True, timeout=600,
+    )
+    assert result.returncode == 0, result.stderr[-4000:]
+    return work
+
+
+def test_results_json_holds_every_number_of_the_report(smoke_report):
+    from idagc_bench.results import INTENT_METRICS, SCHEMA_VERSION, markdown_success_table
+
+    results = json.loads((smoke_report / "report" / "results.json").read_text())
+    assert results["schema_version"] == SCHEMA_VERSION and results["size"] == "smoke"
+    assert re.fullmatch(r"[0-9a-f]{40}(\+dirty)?", results["commit"]) and "--size smoke" in results["command"]
+    assert results["seeds"]["train"] == [1000, 1001] and results["seeds"]["eval_from"] == 100000
+    idagc = results["success"]["IDAGC"]  # the seed-1001 row is grouped under its method
+    assert "IDAGC (seed 1001)" not in results["success"] and "IDAGC, paper acting" in results["success"]
+    assert set(idagc) == {"PHRIObstacle-v0", "RemoteHandover-v0", "GuidedPlace-v0"}
+    for entry in idagc.values():
+        assert set(entry["per_seed"]) == {"1000", "1001"}
+        values = [r["success"] for r in entry["per_seed"].values()]
+        assert entry["mean"]["success"] == pytest.approx(sum(values) / 2)
+        assert entry["mean"]["episodes"] == sum(r["episodes"] for r in entry["per_seed"].values()) == 4
+    intent_methods = {r["method"] for r in results["intent"]}
+    assert {"IDAGC (HIE)", "constant_velocity"} <= intent_methods
+    assert all(set(INTENT_METRICS[:2]) <= set(r) for r in results["intent"])
+    phri = {r["method"] for r in results["phri"] if r["profile"] == "all"}
+    assert "full-time admittance" in phri and all({"theta_deg", "i_asst_n", "mu"} <= set(r) for r in results["phri"])
+    table = markdown_success_table(results)
+    assert table.splitlines()[0] == "| method | PHRIObstacle | RemoteHandover | GuidedPlace |"
+    assert any(line.startswith("| IDAGC | ") and " / " in line for line in table.splitlines())
+
+
+def test_report_has_every_table_and_figure(smoke_report):
+    report = smoke_report / "report"
+    for name in ("index.md", "train_loss.png", "success.png", "intent_example.png", "phri.png"):
+        assert (report / name).is_file() and (report / name).stat().st_size > 0, name
+    text = (report / "index.md").read_text()
+    for heading in ("## Dataset", "## Training", "## Task success", "## Intent estimation",
+                    "## Physical interaction quality", "## Commands"):
+        assert heading in text, heading
+    success_section = text.split("## Task success")[1].split("## Intent estimation")[0]
+    success_rows = [line for line in success_section.splitlines() if line.startswith("| IDAGC |")]
+    assert len(success_rows) == 2  # success, then progress (share of the task's stages reached)
+    success, progress = ([float(v) for v in row.strip("|").split("|")[1:]] for row in success_rows)
+    for values in (success, progress):  # three task columns, each a parsable percentage
+        assert len(values) == 3 and all(0.0 <= v <= 100.0 for v in values)
+    assert all(p >= s for s, p in zip(success, progress))  # a success reaches every stage
+    paper_rows = [line for line in success_section.splitlines() if line.startswith("| IDAGC, paper acting |")]
+    assert len(paper_rows) == 2
+    seed_rows = [line for line in success_section.splitlines() if line.startswith("| IDAGC (seed 1001) |")]
+    assert len(seed_rows) == 2
+    spread = [line for line in success_section.splitlines() if re.match(r"\| \w+ \| 1000, 1001 \|", line)]
+    assert len(spread) == 3  # one per task: mean, min and max over the two seeds
+    seed_success = [float(v) for v in seed_rows[0].strip("|").split("|")[1:]]
+    for row, first, second in zip(spread, success, seed_success):
+        mean, low, high = (float(v) for v in row.strip("|").split("|")[2:])
+        assert (low, high) == (min(first, second), max(first, second)) and mean == pytest.approx((low + high) / 2)
+    assert "| PHRIObstacle | past the obstacle → guided to the goal → at the goal |" in success_section
+    intent_rows = [line for line in text.splitlines() if re.match(r"\| (IDAGC \(HIE\)|lstm) \| all \|", line)]
+    assert len(intent_rows) == 2
+    for row in intent_rows:
+        float(row.strip("|").split("|")[3])  # e_avg_mm parses
+    phri_rows = [line for line in text.splitlines()
+                 if line.startswith(("| IDAGC | all |", "| full-time admittance | all |", "| role switching | all |"))]
+    assert len(phri_rows) == 3
+
+
+def test_every_number_traces_to_a_logged_command(smoke_report):
+    out = smoke_report / "out"
+    commands = json.loads((out / "commands.json").read_text())
+    stages = {c["stage"] for c in commands}
+    assert {"record", "split", "train_idagc", "intent", "phri"} <= stages
+    assert {f"eval_idagc_{t}" for t in ("PHRIObstacle-v0", "RemoteHandover-v0", "GuidedPlace-v0")} <= stages
+    paper = [c["command"] for c in commands if c["stage"].startswith("eval_idagc_paper_acting_")]
+    assert len(paper) == 3 and all("--policy.acting.newest_chunk_in_physical=false" in c for c in paper)
+    train = {c["stage"]: c["command"] for c in commands if c["stage"].startswith("train_")}
+    assert "--seed=1000" in train["train_idagc"] and "--seed=1001" in train["train_idagc_seed_1001"]
+    assert str(out / "train" / "idagc_seed_1001") in train["train_idagc_seed_1001"]
+    assert all(c["exit_code"] == 0 for c in commands)
+    for c in commands:
+        if "log" in c:
+            assert (out / c["log"]).is_file()
+    # A second run finds every stage's output and only rewrites the report.
+    again = subprocess.run([str(BIN / "idagc-report"), "--size", "smoke", "--out", str(out), "--report-dir",
+                            str(smoke_report / "report"), *REPEAT_SEEDS], capture_output=True, text=True, timeout=300)
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert len(json.loads((out / "commands.json").read_text())) == len(commands)
+
+
+def test_policy_and_baselines_train_on_split_json_and_the_held_out_profile_is_reported(smoke_report):
+    out = smoke_report / "out"
+    split = json.loads((out / "split.json").read_text())
+    config = json.loads((out / "train/idagc/checkpoints/last/pretrained_model/train_config.json").read_text())
+    assert config["dataset"]["episodes"] == split["train_episodes"]
+    assert json.loads((out / "intent.json").read_text())["split"] == split
+    profile_of = {e["episode_index"]: e["human_profile"] for e in read_manifest(out / "data")["episodes"]}
+    assert split["held_out_profile"] not in {profile_of[e] for e in split["train_episodes"] + split["test_episodes"]}
+    text = (smoke_report / "report" / "index.md").read_text()
+    held_out = f"held-out profile {split['held_out_profile']}"
+    if split["held_out_episodes"]:
+        held_rows = [line for line in text.splitlines() if re.match(rf"\| [^|]+ \| {held_out} \|", line)]
+        assert len(held_rows) == 6  # the policy's HIE, the HIE alone and four baselines
+        ratio_lines = text.split("e_avg / best baseline e_avg")[1].split("\n\n")[0]
+        assert "- IDAGC (HIE): all" in ratio_lines and held_out not in ratio_lines
+    else:
+        assert f"no episode of the held-out profile {split['held_out_profile']}" in text
+
+
+@pytest.mark.parametrize("recorded, size_change, message", [
+    ({"action_noise": 0.0, "settle_steps": 0}, {}, "action noise 0.0 m"),
+    ({"action_noise": 0.01}, {"settle_steps": 10}, "0 settle steps"),
+])
+def test_a_recording_made_with_other_settings_is_refused_not_extended(tmp_path, recorded, size_change, message):
+    from dataclasses import replace
+
+    from idagc_bench import cli, sizes
+    from idagc_bench.intent_data import MANIFEST
+    from idagc_bench.runner import Runner
+
+    (tmp_path / "data" / MANIFEST).parent.mkdir(parents=True)
+    (tmp_path / "data" / MANIFEST).write_text(json.dumps({**recorded, "episodes": []}))
+    with pytest.raises(cli.StageFailed, match=message):
+        cli.stage_record(Runner(tmp_path), replace(sizes.SMOKE, **size_change), tmp_path)
+
+
+@pytest.mark.parametrize("seeds, message", [("1000", "differ from the training seed"), ("1001,1001", "distinct"),
+                                            ("1001,x", "comma-separated integer seeds")])
+def test_bad_repeat_seeds_are_refused_before_any_stage_runs(tmp_path, capsys, seeds, message):
+    from idagc_bench import cli
+
+    with pytest.raises(SystemExit) as exit_info:
+        cli.main(["--size", "smoke", "--out", str(tmp_path / "out"), "--repeat-seeds", seeds])
+    assert exit_info.value.code == 2 and message in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
