@@ -21,11 +21,14 @@ class CameraRenderer:
         try:
             self._renderer = mujoco.Renderer(model, height=height, width=width)
         except Exception as err:  # the GL backends raise a variety of types
+            # PyOpenGL binds OSMesa/EGL lazily: a missing library may pass `import mujoco` and fail only here,
+            # so this message has the form of the package's import-time one.
             backend = os.environ.get("MUJOCO_GL", "<unset>")
             raise RuntimeError(
-                f"could not create an offscreen OpenGL context with MUJOCO_GL={backend}: {err}. "
-                "Use MUJOCO_GL=egl (needs libegl1, e.g. Mesa) or MUJOCO_GL=osmesa (needs libosmesa6), "
-                "set before the first `import mujoco`, or pass render_cameras=False for state-only runs."
+                f"MuJoCo could not create an OpenGL context with MUJOCO_GL={backend!r} "
+                f"({type(err).__name__}: {str(err).rstrip('.')}). Use MUJOCO_GL=egl (needs libegl1, e.g. Mesa) or "
+                "MUJOCO_GL=osmesa (needs libosmesa6), set before the first `import mujoco`, or pass "
+                "render_cameras=False (with MUJOCO_GL=disable) for state-only runs."
             ) from err
         scene = self._renderer.scene
         for flag in (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION, mujoco.mjtRndFlag.mjRND_SKYBOX):

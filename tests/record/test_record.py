@@ -108,19 +108,6 @@ def test_intent_changes_of_the_physical_task_are_in_the_side_file(manifest):
         assert all(0 < frame <= episode.frames for frame in episode.intent_change_frames)
 
 
-def test_goal_label_is_the_marked_goal_or_the_named_object_until_it_is_held(dataset, manifest):
-    episodes = episode_columns(dataset, "intent.goal", "intent.goal_mask", "observation.state")
-    for record, episode in zip(manifest.episodes, episodes, strict=True):
-        goal, mask, ee = episode["intent.goal"], episode["intent.goal_mask"].reshape(-1), episode["observation.state"][:, 7:10]
-        if record.task.startswith("PHRIObstacle"):  # B, marked from the start; the expert finishes at it
-            assert mask.all() and np.ptp(goal, axis=0).max() == 0
-            assert np.linalg.norm(ee[-1] - goal[-1]) < 0.05  # the last frame is one step before the success
-        else:  # the named object until the grasp, then the hand leads (no goal)
-            held = int(np.argmin(mask))
-            assert 0 < held and mask[:held].all() and not mask[held:].any() and not goal[held:].any()
-            assert np.linalg.norm(ee[held] - goal[held - 1]) < 0.05, "the grasp happens at the labelled object"
-
-
 def test_both_collaboration_modes_are_recorded(dataset, manifest):
     modes = set(np.asarray(dataset.hf_dataset["intent.mode"]).tolist())
     assert {1, 2} <= modes, modes

@@ -1,21 +1,55 @@
-"""Hold Ctrl-C back while an episode is being written, so an interrupt never leaves half an episode."""
+"""Stop signals as Ctrl-C, held back while an episode is being written, so that no way of stopping the
+recorder (Ctrl-C, `kill`, `timeout`, a job scheduler, a closed terminal) leaves half an episode or an
+unfinalized dataset: the recorder catches the KeyboardInterrupt and finalizes every finished episode.
+"""
 
 import signal
 import threading
 from contextlib import contextmanager
 
+# SIGTERM: kill, timeout, job schedulers; SIGHUP: the terminal closed. Both would end Python at once.
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+
+
+class Interrupted(KeyboardInterrupt):
+    """A stop signal, raised as KeyboardInterrupt so that every Ctrl-C path handles it."""
+
+    def __init__(self, signum: int):
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
+def _raise(signum, frame):
+    raise Interrupted(signum)
+
 
 @contextmanager
-def interrupts_deferred():
-    """Run the block to its end; a SIGINT that arrives meanwhile is raised as KeyboardInterrupt afterwards."""
+def _handling(handler):
     if threading.current_thread() is not threading.main_thread():
         yield  # signal handlers can only be installed from the main thread
         return
-    received = []
-    previous = signal.signal(signal.SIGINT, lambda signum, frame: received.append(signum))
+    # An ignored signal stays ignored: `nohup` ignores SIGHUP, a shell's `&` SIGINT, and they must not stop us.
+    wanted = [signum for signum in STOP_SIGNALS if signal.getsignal(signum) is not signal.SIG_IGN]
+    previous = {signum: signal.signal(signum, handler) for signum in wanted}
     try:
         yield
     finally:
-        signal.signal(signal.SIGINT, previous)
+        for signum, old in previous.items():
+            signal.signal(signum, old)
+
+
+@contextmanager
+def stop_signals_interrupt():
+    """Inside the block SIGTERM and SIGHUP raise KeyboardInterrupt (Interrupted) as SIGINT does."""
+    with _handling(_raise):
+        yield
+
+
+@contextmanager
+def interrupts_deferred():
+    """Run the block to its end; a stop signal that arrives meanwhile is raised as Interrupted afterwards."""
+    received = []
+    with _handling(lambda signum, frame: received.append(signum)):
+        yield
     if received:
-        raise KeyboardInterrupt
+        raise Interrupted(received[0])

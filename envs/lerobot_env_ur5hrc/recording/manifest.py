@@ -46,6 +46,7 @@ class RecordingManifest:
     seed: int
     action_noise: float = 0.0  # m, std of the DART noise on the executed position set-point
     settle_steps: int = 0  # expert steps recorded after each success
+    keep_failed: bool | None = None  # unsuccessful episodes kept too; None in manifests written before it was noted
     t_fut: int = FUTURE_LENGTH
     fps: int = DATASET_FPS
     sensor_rate_hz: int = SENSOR_RATE_HZ
@@ -65,6 +66,11 @@ class RecordingManifest:
     def read(cls, root: Path) -> "RecordingManifest":
         path = Path(root) / MANIFEST_PATH
         if not path.is_file():
+            if (Path(root) / "meta" / "info.json").is_file():  # a LeRobot dataset whose recorder never finished
+                raise FileNotFoundError(
+                    f"{path} not found: the recorder that wrote {root} was killed before it could finalize "
+                    f"(SIGKILL, power loss) or {root} was not written by ur5hrc-record; record into a new --root"
+                )
             raise FileNotFoundError(f"{path} not found: {root} was not written by ur5hrc-record")
         raw = json.loads(path.read_text())
         if raw.get("format") != FORMAT:

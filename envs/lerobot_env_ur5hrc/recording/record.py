@@ -5,12 +5,15 @@
 
 Several tasks go into one dataset, attempt i running task i mod n with seed `--seed` + i (a task named
 twice gets twice the attempts). Only successful episodes are kept unless `--keep-failed`; `--settle-steps`
-goes on recording the expert for a while after each success. Whatever stops the recording (Ctrl-C, an
-exception), the dataset is finalized with every finished episode; `--resume` appends to it later.
+goes on recording the expert for a while after each success. Whatever stops the recording (Ctrl-C,
+SIGTERM or SIGHUP, an exception), the dataset is finalized with every finished episode; `--resume` appends
+to it later, with the recorded settings and new seeds.
 """
 
 import argparse
+import os
 import shutil
+import signal
 import sys
 import time
 from dataclasses import dataclass
@@ -32,13 +35,26 @@ from .features import (
     SENSOR_RATE_HZ,
     dataset_features,
 )
-from .interrupts import interrupts_deferred
+from .interrupts import Interrupted, interrupts_deferred, stop_signals_interrupt
 from .labels import future_labels, sample_stride
-from .manifest import EpisodeRecord, RecordingManifest
+from .manifest import MANIFEST_PATH, EpisodeRecord, RecordingManifest
 from .rollout import Episode, run_episode
 from .simulators import MIXED_PROFILE, SimulatorPool, gym_id, human_profiles, profile_for_episode, task_name
 
 MAX_SETTLE_STEPS = 50  # 5 s at 10 Hz
+MIN_IMAGE_SIZE = 16  # the env's smallest camera image
+# The settings that shape every episode, as RecordConfig and RecordingManifest both name them: a resumed
+# recording must use the recorded ones (another --seed repeats episodes, another profile or noise mixes two
+# recordings under one manifest).
+RESUME_SETTINGS = {
+    "seed": "--seed",
+    "human_profile": "--human-profile",
+    "image_size": "--image-size",
+    "video": "--video/--no-video",
+    "action_noise": "--action-noise",
+    "settle_steps": "--settle-steps",
+    "keep_failed": "--keep-failed",
+}
 
 
 @dataclass
@@ -76,7 +92,8 @@ def write_episode(dataset: LeRobotDataset, episode: Episode, stride: int, t_fut:
     windows = np.stack([frame["observation.human"] for frame in episode.frames])
     future, mask = future_labels(windows, t_fut, stride)
     for frame, frame_future, frame_mask in zip(episode.frames, future, mask, strict=True):
-        dataset.add_frame({**frame, FUTURE_KEY: frame_future, FUTURE_MASK_KEY: frame_mask, "task": episode.instruction})
+        # A frame's own "task" (the instruction in force then; a task may change it mid-episode) wins.
+        dataset.add_frame({"task": episode.instruction, **frame, FUTURE_KEY: frame_future, FUTURE_MASK_KEY: frame_mask})
     # Encoding the cameras one after the other: a process pool per episode costs more than it saves on few
     # cores, and it breaks under callers whose main module cannot be re-imported.
     dataset.save_episode(parallel_encoding=False)
@@ -93,10 +110,32 @@ def mismatched_features(wanted: dict, stored: dict) -> list[str]:
     ]
 
 
+def resume_conflicts(config: RecordConfig, manifest: RecordingManifest) -> list[str]:
+    """The settings given for a resumed recording that differ from the recorded ones, described."""
+    return [
+        f"{flag} was {getattr(manifest, key)!r} when recorded, {getattr(config, key)!r} now"
+        for key, flag in RESUME_SETTINGS.items()
+        if getattr(manifest, key) is not None and getattr(manifest, key) != getattr(config, key)  # None: not noted
+    ]
+
+
+def check_root_creatable(root: Path) -> None:
+    """Fail now, not after the simulators started, where --root cannot be made."""
+    ancestor = next(path for path in Path(root).absolute().parents if path.exists())
+    if not ancestor.is_dir() or not os.access(ancestor, os.W_OK | os.X_OK):
+        raise NotADirectoryError(f"--root {root} cannot be created: {ancestor} is not a writable folder")
+
+
 def check_config(config: RecordConfig) -> None:
     """Refuse a bad configuration before anything is created."""
     if config.episodes <= 0:
         raise ValueError(f"--episodes must be positive, got {config.episodes}")
+    if config.max_attempts is not None and config.max_attempts <= 0:
+        raise ValueError(f"--max-attempts must be positive, got {config.max_attempts}")
+    if config.seed < 0:
+        raise ValueError(f"--seed must be >= 0 (environment seeds are non-negative), got {config.seed}")
+    if config.image_size < MIN_IMAGE_SIZE:
+        raise ValueError(f"--image-size must be >= {MIN_IMAGE_SIZE}, got {config.image_size}")
     if not 0 <= config.action_noise <= 0.05:
         raise ValueError(f"--action-noise is a std in metres within [0, 0.05], got {config.action_noise}")
     if not 0 <= config.settle_steps <= MAX_SETTLE_STEPS:
@@ -117,13 +156,22 @@ def check_config(config: RecordConfig) -> None:
         raise FileNotFoundError(f"--resume: {root} holds no dataset to append to")
     if not config.resume and root.exists():
         raise FileExistsError(f"{root} already exists: pass --resume to append to it, or choose a new --root")
+    if not config.resume:
+        check_root_creatable(root)
     if config.resume:
         manifest = RecordingManifest.read(root)
-        wanted = dataset_features(manifest.t_obs, config.image_size, config.video)
-        if mismatched_features(wanted, load_info(root).features):
+        conflicts = resume_conflicts(config, manifest)
+        if conflicts:
             raise ValueError(
-                f"--resume: {root} was recorded with image size {manifest.image_size} and "
-                f"{'video' if manifest.video else 'no video'}; pass the same --image-size and --video/--no-video"
+                f"--resume: {root} was recorded with other settings: {'; '.join(conflicts)}. Pass the recorded "
+                f"values (they are in {root / MANIFEST_PATH}), or record into a new --root"
+            )
+        mismatched = mismatched_features(dataset_features(manifest.t_obs, config.image_size, config.video),
+                                         load_info(root).features)
+        if mismatched:
+            raise ValueError(
+                f"--resume: the features {', '.join(mismatched)} of {root} differ from what ur5hrc-record writes "
+                "(an edited dataset or another recorder version): record into a new --root"
             )
 
 
@@ -147,15 +195,13 @@ def _open_dataset(config: RecordConfig, t_obs: int) -> tuple[LeRobotDataset, Rec
             seed=config.seed,
             action_noise=config.action_noise,
             settle_steps=config.settle_steps,
+            keep_failed=config.keep_failed,
         )
         return dataset, manifest
-    manifest = RecordingManifest.read(config.root)
+    manifest = RecordingManifest.read(config.root)  # its settings were checked against config's in check_config
     if t_obs != manifest.t_obs:
         raise ValueError(f"--resume: {config.root} has T_obs {manifest.t_obs}, the simulator now gives {t_obs}")
-    if config.action_noise != manifest.action_noise:
-        raise ValueError(f"--resume: {config.root} was recorded with --action-noise {manifest.action_noise}")
-    if config.settle_steps != manifest.settle_steps:
-        raise ValueError(f"--resume: {config.root} was recorded with --settle-steps {manifest.settle_steps}")
+    manifest.keep_failed = config.keep_failed  # noted from now on in manifests written before it was
     dataset = LeRobotDataset.resume(config.repo_id, root=config.root)
     manifest.tasks = _task_names(manifest.tasks + config.tasks)
     return dataset, manifest
@@ -224,8 +270,14 @@ def _record_episodes(config, dataset, manifest: RecordingManifest, simulators, s
 
 
 def record(config: RecordConfig) -> RecordSummary:
-    """Record `config.episodes` kept episodes; the dataset is finalized however this returns or raises."""
+    """Record `config.episodes` kept episodes; the dataset is finalized however this returns or raises
+    (SIGTERM and SIGHUP raise KeyboardInterrupt here, as Ctrl-C does)."""
     check_config(config)
+    with stop_signals_interrupt():
+        return _record(config)
+
+
+def _record(config: RecordConfig) -> RecordSummary:
     summary = RecordSummary(root=Path(config.root))
     simulators = SimulatorPool(config.image_size)
     dataset = None
@@ -239,8 +291,9 @@ def record(config: RecordConfig) -> RecordSummary:
                 _finish(dataset, manifest, config)
             summary.total_episodes = dataset.meta.total_episodes
     except BaseException:
-        if dataset is None and not config.resume and Path(config.root).exists():
-            shutil.rmtree(config.root)  # nothing was recorded: leave no half-created dataset behind
+        nothing_recorded = dataset is None or dataset.meta.total_episodes == 0
+        if nothing_recorded and not config.resume and Path(config.root).exists():
+            shutil.rmtree(config.root)  # leave no half-made folder that would block a rerun
         raise
     finally:
         simulators.close()
@@ -296,14 +349,20 @@ def main(argv: list[str] | None = None) -> int:
     )
     try:
         check_config(config)
-    except (ValueError, FileExistsError, FileNotFoundError) as error:
+    except (ValueError, OSError) as error:
         print(f"ur5hrc-record: error: {error}", file=sys.stderr)
         return 2
     try:
         summary = record(config)
-    except KeyboardInterrupt:
-        print(f"ur5hrc-record: interrupted; {config.root} keeps every finished episode", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as stop:
+        signum = stop.signum if isinstance(stop, Interrupted) else signal.SIGINT
+        kept = (f"{config.root} keeps every finished episode, --resume appends to it" if Path(config.root).exists()
+                else "nothing was recorded")
+        print(f"ur5hrc-record: interrupted ({signal.Signals(signum).name}); {kept}", file=sys.stderr)
+        return 128 + signum  # the shell's code for a process ended by that signal
+    except OSError as error:  # disk full, permissions: the environment's fault, not a bug to trace
+        print(f"ur5hrc-record: error: {error}", file=sys.stderr)
+        return 1
     print(
         f"kept {summary.kept} episodes ({summary.frames} frames, {summary.frames / max(summary.seconds, 1e-9):.1f} "
         f"frames/s), dropped {summary.dropped} unsuccessful; {summary.total_episodes} episodes in {summary.root}"
