@@ -16,29 +16,17 @@ Elsewhere the action head's chunk and the ensemble act unchanged.
 import torch
 from torch import Tensor
 
+from .frames import sensor_to_base
 from .keys import FORCE, MODE_PHYSICAL, STATE
 
 FORCE_SAMPLES = 5  # newest 100 Hz samples averaged: 50 ms, the F/T noise down to ~0.05 N
 DEADBAND_N = 0.5  # pushes below this are sensor noise, not intent
-R_TOOL_DOWN = torch.diag(torch.tensor([1.0, -1.0, -1.0]))  # the data contract's rotations are relative to it
-
-
-def rotvec_to_matrix(rotvec: Tensor) -> Tensor:
-    """(B, 3) rotation vectors -> (B, 3, 3) matrices (Rodrigues)."""
-    angle = rotvec.norm(dim=-1, keepdim=True).clamp_min(1e-9)
-    x, y, z = (rotvec / angle).unbind(-1)
-    zero = torch.zeros_like(x)
-    cross = torch.stack([zero, -z, y, z, zero, -x, -y, x, zero], dim=-1).view(-1, 3, 3)
-    angle = angle.unsqueeze(-1)
-    eye = torch.eye(3, dtype=rotvec.dtype, device=rotvec.device)
-    return eye + angle.sin() * cross + (1 - angle.cos()) * cross @ cross
 
 
 def human_push(units, force: Tensor, rotvec: Tensor) -> Tensor:
     """Normalized F/T window (B, T, 6) and EE rotation vector (B, 3) -> the push in the base frame (B, 3), N."""
-    newest = (force[:, -FORCE_SAMPLES:] * units.force_std + units.force_mean)[..., :3].mean(dim=1)
-    rotation = rotvec_to_matrix(rotvec) @ R_TOOL_DOWN.to(rotvec)
-    return (rotation @ newest.unsqueeze(-1)).squeeze(-1)
+    newest = (force[:, -FORCE_SAMPLES:] * units.force_std + units.force_mean).mean(dim=1, keepdim=True)
+    return sensor_to_base(newest, rotvec)[:, 0, :3]
 
 
 def compliance_offset(push: Tensor, stiffness: float) -> Tensor:
@@ -48,10 +36,10 @@ def compliance_offset(push: Tensor, stiffness: float) -> Tensor:
 
 
 class Acting:
-    """The acting rules of `config.acting` over the network's output (NetworkOutput) and its units."""
+    """The acting rules of `config.acting` over a network's output (NetworkOutput), in that network's units."""
 
-    def __init__(self, config, network):
-        self.config, self.network = config, network
+    def __init__(self, config):
+        self.config = config
 
     def mode(self, out) -> Tensor:
         """(B,) the collaboration mode acted in: the one that gated the HIE, else the mode head's, else the
@@ -63,9 +51,9 @@ class Acting:
         return torch.full((out.actions.shape[0],), self.config.extras.default_mode, dtype=torch.long,
                           device=out.actions.device)
 
-    def chunk(self, out, batch: dict[str, Tensor], mode: Tensor) -> Tensor:
+    def chunk(self, network, out, batch: dict[str, Tensor], mode: Tensor) -> Tensor:
         """The chunk (B, chunk, A), normalized, with its x, y, z set-points shaped in physical interaction."""
-        acting, network = self.config.acting, self.network
+        acting = self.config.acting
         if acting.intent_setpoint_lookahead_s is None and acting.compliance_stiffness is None:
             return out.actions
         anchor = network.action_anchor

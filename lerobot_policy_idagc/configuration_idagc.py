@@ -51,6 +51,8 @@ class ExtrasConfig:
             reads it too (whether the hand holds the handle is the clearest sign of physical interaction).
         teacher_forced_mode_gating: In training the `intent.mode` label, not the mode head, gates the HIE.
         default_mode: The mode acted in without a mode head (0 autonomous, 1 remote, 2 physical).
+        ema_decay: An exponential moving average of the weights acts (ema.py), because where a short run
+            ends depends much on its last minibatch steps; None acts with the trained weights.
     """
 
     action_anchor_state_indices: list[int] = field(default_factory=lambda: [7, 8, 9, 10, 11, 12])
@@ -60,6 +62,7 @@ class ExtrasConfig:
     use_track_token: bool = True
     teacher_forced_mode_gating: bool = True
     default_mode: int = keys.MODE_PHYSICAL
+    ema_decay: float | None = 0.999
 
 
 @PreTrainedConfig.register_subclass("idagc")
@@ -67,7 +70,7 @@ class ExtrasConfig:
 class IDAGCConfig(PreTrainedConfig):
     """Configuration of the IDAGC policy (intent-driven adaptive generalized human-robot collaboration).
 
-    Inputs are found by the data contract's keys (keys.py; map other names with `--rename_map`). Each
+    Inputs are found by the data contract's keys (keys.py). Each
     optional modality has a `use_*` switch; a switched-on modality whose key is missing is an error naming
     the key, so a dataset without force (LIBERO-style) trains with `--policy.use_force=false
     --policy.acting.compliance_stiffness=null`. Labels (`intent.*`) are optional: without them the intent
@@ -218,6 +221,10 @@ class IDAGCConfig(PreTrainedConfig):
             raise ValueError("The track token is part of the intent path (use_intent=false): pass "
                              "--policy.extras.use_track_token=false.")
         anchors = len(extras.action_anchor_state_indices)
+        if self.use_intent and self.use_force and anchors < 6:
+            raise ValueError("The HIE reads the human's force in the base frame, which needs the EE orientation "
+                             "(6 action anchors): pass --policy.use_force=false or the EE pose's state indices in "
+                             "--policy.extras.action_anchor_state_indices.")
         if acting.intent_setpoint_lookahead_s is not None:
             horizon = self.future_window / self.intent_rate_hz
             if not self.use_intent or anchors < 3:
@@ -233,6 +240,9 @@ class IDAGCConfig(PreTrainedConfig):
             if acting.compliance_stiffness <= 0:
                 raise ValueError(f"acting.compliance_stiffness must be positive (N/m), got "
                                  f"{acting.compliance_stiffness}, or pass --policy.acting.compliance_stiffness=null.")
+        if extras.ema_decay is not None and not 0 < extras.ema_decay < 1:
+            raise ValueError(f"extras.ema_decay must lie in (0, 1), got {extras.ema_decay}, or pass "
+                             "--policy.extras.ema_decay=null.")
         if acting.control_rate_hz <= 0:
             raise ValueError(f"acting.control_rate_hz must be positive, got {acting.control_rate_hz}.")
 

@@ -24,6 +24,7 @@ at 0.1 s against 3 mm for the reference alone; in growing units a unit output is
 import torch
 from torch import Tensor
 
+from .frames import sensor_to_base
 from .units import DatasetUnits
 
 
@@ -46,6 +47,14 @@ class IntentFrame:
         position, velocity = anchor[..., None, :3], anchor[..., None, 3:6]
         t = torch.arange(1, steps + 1, device=anchor.device, dtype=anchor.dtype).unsqueeze(-1) / self.rate_hz
         return torch.cat([position + t * velocity, velocity.expand(*anchor.shape[:-1], steps, 3)], -1)
+
+    def base_frame_force(self, force: Tensor, rotvec: Tensor) -> Tensor:
+        """Normalized F/T window (B, T, 6) in the sensor frame, EE rotation vector (B, 3) -> f_h in the base
+        frame, the frame of the motion it predicts, in units of the mean force (torque) std: one scale per
+        three axes, so a rotation does not change a push's size."""
+        wrench = sensor_to_base(force * self.units.force_std + self.units.force_mean, rotvec)
+        scale = torch.cat([self.units.force_std[:3].mean().expand(3), self.units.force_std[3:].mean().expand(3)])
+        return wrench / scale
 
     def past(self, past: Tensor) -> Tensor:
         """(B, T, C) normalized -> the same with positions as scaled displacements from the newest one."""

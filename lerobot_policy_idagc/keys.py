@@ -1,8 +1,8 @@
 """The policy's side of the data contract (docs/data_contract.md): feature keys and collaboration modes.
 
 One source for the policy; the recorder keeps its own (lerobot_env_ur5hrc.recording.features), and a test
-checks that the two agree. A dataset with other names is mapped onto these with lerobot-train's
-`--rename_map`.
+checks that the two agree. A dataset must use these names: LeRobot 0.6.1's `--rename_map` applies only to a
+pretrained policy (lerobot/configs/train.py), so a recording with other names is renamed before training.
 """
 
 STATE = "observation.state"

@@ -14,6 +14,7 @@ from torch import Tensor
 from . import keys
 from .acting import Acting
 from .configuration_idagc import IDAGCConfig
+from .ema import WeightAverage
 from .ensembling import TemporalEnsembler
 from .model_card import idagc_model_card
 from .network import IDAGCNetwork
@@ -38,7 +39,9 @@ class IDAGCPolicy(PreTrainedPolicy):
         config.validate_features()
         self.config = config
         self.network = IDAGCNetwork(config, dataset_stats)
-        self.acting = Acting(config, self.network)
+        decay = config.extras.ema_decay
+        self.weight_average = WeightAverage(self.network, decay) if decay is not None else None
+        self.acting = Acting(config)
         self._warned: set[str] = set()
         self.ensembler = (TemporalEnsembler(config.temporal_ensemble_coeff, config.chunk_size)
                           if config.temporal_ensemble_coeff is not None else None)
@@ -62,6 +65,18 @@ class IDAGCPolicy(PreTrainedPolicy):
 
     def get_optim_params(self) -> list:
         return [p for p in self.parameters() if p.requires_grad]
+
+    def update(self) -> None:
+        """Called by lerobot-train after every optimizer step: the weight average follows the weights."""
+        if self.weight_average is not None:
+            self.weight_average.update(self.network)
+
+    @property
+    def acting_network(self) -> IDAGCNetwork:
+        """The network that acts and predicts: the weight average once it has been updated, else the weights
+        (a checkpoint trained without the average loads none)."""
+        average = self.weight_average
+        return average.network if average is not None and average.updates > 0 else self.network
 
     def reset(self) -> None:
         """Call on every env reset: drops queued actions and the ensembler's running averages."""
@@ -133,10 +148,11 @@ class IDAGCPolicy(PreTrainedPolicy):
     def _chunk_and_mode(self, batch: dict[str, Tensor]) -> tuple[Tensor, Tensor]:
         """The acted chunk (B, chunk, A) and the collaboration mode (B,) it was acted in."""
         self.eval()
+        network = self.acting_network
         decode = self.config.acting.intent_setpoint_lookahead_s is not None
-        out = self.network(batch, sample_z=False, decode_intent=decode)
+        out = network(batch, sample_z=False, decode_intent=decode)
         mode = self.acting.mode(out)
-        return self.acting.chunk(out, batch, mode), mode
+        return self.acting.chunk(network, out, batch, mode), mode
 
     @torch.inference_mode()
     def select_action(self, batch: dict[str, Tensor], **kwargs) -> Tensor:
@@ -154,9 +170,10 @@ class IDAGCPolicy(PreTrainedPolicy):
     def predict_mode(self, batch: dict[str, Tensor]) -> Tensor:
         """(B,) predicted collaboration mode: 0 autonomous, 1 remote, 2 physical."""
         self.eval()
-        tokens = self.network.encode_observation(batch)
-        logits = self.network.mode_logits(tokens, self.network.track(batch))
-        return self.network.gating_mode(logits, None, tokens.shape[0], tokens.device)
+        network = self.acting_network
+        tokens = network.encode_observation(batch)
+        logits = network.mode_logits(tokens, network.track(batch))
+        return network.gating_mode(logits, None, tokens.shape[0], tokens.device)
 
     @torch.no_grad()
     def predict_intent(self, batch: dict[str, Tensor], n_samples: int = 1, mode: Tensor | None = None) -> Tensor:
@@ -166,10 +183,11 @@ class IDAGCPolicy(PreTrainedPolicy):
         gated by the predicted mode, as at inference, unless `mode` (B,) is given (e.g. the
         `intent.mode` label, to score the intent encoder apart from the mode head).
         """
-        if self.network.intent is None:
+        network = self.acting_network
+        if network.intent is None:
             raise RuntimeError("predict_intent needs the intent encoder (use_intent=true).")
         if n_samples < 1:
             raise ValueError(f"n_samples must be >= 1, got {n_samples}.")
-        past, anchor = self.network.intent_input(batch, self.predict_mode(batch) if mode is None else mode.reshape(-1))
-        futures = self.network.intent.sample_futures(past, n_samples)  # (B, K, T_fut, 6), intent frame
-        return self.network.intent_frame.decode_future(futures, anchor.unsqueeze(1))
+        past, anchor = network.intent_input(batch, self.predict_mode(batch) if mode is None else mode.reshape(-1))
+        futures = network.intent.sample_futures(past, n_samples)  # (B, K, T_fut, 6), intent frame
+        return network.intent_frame.decode_future(futures, anchor.unsqueeze(1))

@@ -116,7 +116,11 @@ class IDAGCNetwork(nn.Module):
     def intent_input(self, batch: dict[str, Tensor], mode: Tensor) -> tuple[Tensor, Tensor]:
         """(HIE past input X in the intent frame (B, T_obs, 12), newest track sample in metres, m/s (B, 6))."""
         cfg = self.config
-        past = gated_intent_input(mode, batch[cfg.intent_track_key], batch[keys.FORCE] if cfg.use_force else None)
+        force = None
+        if cfg.use_force:
+            rotvec = self.action_anchor.pose(batch[keys.STATE])[:, 3:6]
+            force = self.intent_frame.base_frame_force(batch[keys.FORCE], rotvec)
+        past = gated_intent_input(mode, batch[cfg.intent_track_key], force)
         return self.intent_frame.past(past), self.intent_frame.anchor(past)
 
     def mode_logits(self, obs_tokens: Tensor, track: Tensor | None) -> Tensor | None:
@@ -156,7 +160,9 @@ class IDAGCNetwork(nn.Module):
             target = None if future is None else self.intent_frame.encode_future(future, anchor)
             # The decoded trajectory feeds the reconstruction loss and the intent set-point; otherwise skip it.
             intent = self.intent(past, target, future_mask, sample=sample_z, decode=decode_intent or future is not None)
-            tokens.append(self.z_token(intent.z).unsqueeze(1))
+            # The trunk reads the prior's mean, in training as when acting: the posterior sees the future the
+            # action chunk is cloned from, so a trunk trained on its Z learns to read the answer off it.
+            tokens.append(self.z_token(intent.prior.mean).unsqueeze(1))
             if track is not None:
                 tokens.append(track)
             # In autonomous work no human directs the robot: the Z and track tokens are zeroed (without it a

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import torch
+from lerobot_policy_idagc.frames import sensor_to_base
 from lerobot_policy_idagc.intent import gated_intent_input
 
 from .frame_table import episode_split, load_columns
@@ -22,8 +23,9 @@ from .frame_table import episode_split, load_columns
 MANIFEST = Path("meta/ur5hrc_recording.json")
 FPS = 10
 AFTER_CHANGE_S = 1.0
-KEYS = ["observation.human", "observation.force", "intent.future", "intent.future_mask",
+KEYS = ["observation.human", "observation.force", "observation.state", "intent.future", "intent.future_mask",
         "intent.mode", "episode_index", "frame_index"]
+EE_ROTVEC = slice(10, 13)  # observation.state's ee_rx, ee_ry, ee_rz (docs/data_contract.md)
 
 
 @dataclass
@@ -47,11 +49,13 @@ class IntentSet:
         return len(self.X)
 
 
-def intent_windows(human, force, mode) -> np.ndarray:
-    """(N, T_obs, 6) human and force windows and (N,) modes -> X (N, T_obs, 12), gated as the policy gates it."""
+def intent_windows(human, force, mode, rotvec) -> np.ndarray:
+    """(N, T_obs, 6) human and sensor-frame force windows, (N,) modes and (N, 3) EE rotation vectors -> X
+    (N, T_obs, 12), the force in the base frame and gated, as the policy's HIE sees it."""
     as_tensor = lambda a: torch.as_tensor(np.asarray(a, np.float32))  # noqa: E731
     mode = torch.as_tensor(np.asarray(mode).reshape(-1).astype(np.int64))
-    return gated_intent_input(mode, as_tensor(human), as_tensor(force)).numpy()
+    base = sensor_to_base(as_tensor(force), as_tensor(rotvec))
+    return gated_intent_input(mode, as_tensor(human), base).numpy()
 
 
 def read_manifest(root: Path) -> dict | None:
@@ -78,7 +82,8 @@ def load_intent_set(root: str | Path) -> IntentSet:
         for change in facts.get(int(e), {}).get("intent_change_frames", []):
             after_change |= rows & (frame >= change) & (frame < change + window)
     return IntentSet(
-        X=intent_windows(cols["observation.human"], cols["observation.force"], cols["intent.mode"]),
+        X=intent_windows(cols["observation.human"], cols["observation.force"], cols["intent.mode"],
+                         cols["observation.state"][:, EE_ROTVEC]),
         Y=cols["intent.future"].astype(np.float32),
         mask=cols["intent.future_mask"].astype(np.float32),
         mode=cols["intent.mode"].astype(np.int64),

@@ -56,9 +56,12 @@ def test_bayesian_samples_differ_and_predict_before_fit_fails():
         ALL_BASELINES["lstm"](horizon=T_FUT).predict(X)
 
 
-def test_intent_windows_select_by_mode():
+def test_intent_windows_select_by_mode_and_turn_the_force_into_the_base_frame():
     human, force = (np.full((2, 4, 6), v, np.float32) for v in (2.0, 3.0))
-    X = intent_windows(human, force, np.array([2, 1]))
+    tool_down = np.zeros((2, 3), np.float32)  # the data contract's zero rotation: tool z along base -z
+    X = intent_windows(human, force, np.array([2, 1]), tool_down)
     assert X.shape == (2, 4, 12)
-    assert (X[0, :, :6] == 2).all() and (X[0, :, 6:] == 3).all()
+    assert (X[0, :, :6] == 2).all() and np.allclose(X[0, :, 6:], [3, -3, -3, 3, -3, -3])
     assert (X[1, :, :6] == 2).all() and (X[1, :, 6:] == 0).all()
+    yawed = intent_windows(human, force, np.array([2, 2]), np.array([[0, 0, np.pi / 2]] * 2, np.float32))
+    assert np.allclose(yawed[0, :, 6:9], [3, 3, -3], atol=1e-5)  # sensor x, y turned 90 deg about base z

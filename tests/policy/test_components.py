@@ -300,7 +300,8 @@ def test_vision_encoder_loads_a_local_torchvision_weights_file(tmp_path):
 def test_compliance_pushes_the_set_point_along_the_base_frame_force():
     from lerobot_env_ur5hrc.kinematics import tool_matrix
 
-    from lerobot_policy_idagc.acting import compliance_offset, human_push, rotvec_to_matrix
+    from lerobot_policy_idagc.acting import compliance_offset, human_push
+    from lerobot_policy_idagc.frames import rotvec_to_matrix
 
     rotvecs = torch.randn(5, 3) * 0.5
     expected = torch.from_numpy(np.stack([tool_matrix(r) for r in rotvecs.double().numpy()])).float()

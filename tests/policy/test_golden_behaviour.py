@@ -1,25 +1,25 @@
 """A refactoring guard: on a fixed batch and seed, the losses and the acted actions equal the recorded ones.
 
-The expected numbers were produced by this test's `measure` on the code before the restructuring into
-policy, simulator and bench (8980e01); a change that alters them changes behaviour, and must say so and
-re-record them in a commit of its own.
+The expected numbers are this test's `measure` output. The restructuring into policy, simulator and bench
+left those of 8980e01 unchanged; they were re-recorded when the trunk began to read the prior's Z in
+training and the HIE the human's force in the base frame (the BC and KL losses, and the Z-dependent action
+dimensions, moved). A change that alters them changes behaviour, and must say so and re-record them.
 """
 
 import pytest
 import torch
 
-EXPECTED_LOSSES = {'bc': 0.672301, 'kl': 0.67758, 'recon': 9.833529, 'mode_ce': 1.109281}
+EXPECTED_LOSSES = {'bc': 0.668442, 'kl': 0.643423, 'recon': 9.833529, 'mode_ce': 1.109281}
 # Three env steps acted as the mode head decides, then three more with its bias forcing physical interaction
 # (the intent set-point, compliance and the newest chunk).
 EXPECTED_ACTIONS = [
-    [1.71315, 0.40401, -1.15014, 3.42671, -0.08934, 3.64306, -0.00072],
-    [1.08528, 0.12665, 0.22327, -0.133, 0.0019, 1.26496, -0.0578],
-    [0.5674, 0.54064, 0.03629, 1.57238, -0.07259, -5.63644, -0.0517],
-    [1.71315, 0.40401, -1.15014, 3.42671, -0.08934, 3.64306, -0.00072],
-    [0.95732, 0.11382, 1.91116, 2.79438, -0.10065, 1.08284, 0.01162],
-    [-1.06947, 0.66291, -0.44948, 8.13392, -0.10651, 2.68868, 0.02186],
+    [1.71315, 0.40401, -1.15014, 3.75405, -0.10205, 4.92098, -0.016],
+    [1.08528, 0.12665, 0.22327, -0.51954, -0.00259, -0.46461, -0.04356],
+    [0.5674, 0.54064, 0.03629, 1.81672, -0.07157, -5.77634, -0.05003],
+    [1.71315, 0.40401, -1.15014, 3.75405, -0.10205, 4.92098, -0.016],
+    [0.95732, 0.11382, 1.91116, 3.07459, -0.10077, 1.31364, 0.0036],
+    [-1.06947, 0.66291, -0.44948, 7.93195, -0.09815, 2.8378, 0.01564],
 ]
-
 
 def act(policy, preprocessor, batch, steps: range) -> list[list[float]]:
     policy.reset()

@@ -190,8 +190,7 @@ def test_missing_required_feature_is_an_error_naming_it(reduced_dataset_root, bu
 
 def test_action_anchor_outside_the_state_is_an_error_naming_the_fix(synthetic_dataset_root, build_tiny_policy):
     with pytest.raises(ValueError, match=r"outside the 13-D state.*action_anchor_state_indices=\[\]"):
-        build_tiny_policy(synthetic_dataset_root, extras={"action_anchor_state_indices": [7, 8, 13]},
-                          acting={"compliance_stiffness": None})
+        build_tiny_policy(synthetic_dataset_root, extras={"action_anchor_state_indices": [7, 8, 9, 10, 11, 13]})
     with pytest.raises(ValueError, match="use_state"):
         build_tiny_policy(synthetic_dataset_root, use_state=False)
     with pytest.raises(ValueError, match=r"\[0, 1.0\) s.*pass null"):
@@ -201,8 +200,10 @@ def test_action_anchor_outside_the_state_is_an_error_naming_the_fix(synthetic_da
     # The acting rules need the pose anchors: without them, an error that names the switch to turn off.
     no_anchors = {"action_anchor_state_indices": [], "action_offset_scales": []}
     with pytest.raises(ValueError, match="--policy.acting.intent_setpoint_lookahead_s=null"):
+        build_tiny_policy(synthetic_dataset_root, use_force=False, extras=no_anchors)
+    with pytest.raises(ValueError, match="force in the base frame.*--policy.use_force=false"):
         build_tiny_policy(synthetic_dataset_root, extras=no_anchors)
-    policy, *_ = build_tiny_policy(synthetic_dataset_root, use_state=False, extras=no_anchors,
+    policy, *_ = build_tiny_policy(synthetic_dataset_root, use_state=False, use_force=False, extras=no_anchors,
                                    acting={"intent_setpoint_lookahead_s": None, "compliance_stiffness": None})
     assert policy.network.action_anchor is None
 
