@@ -1,6 +1,6 @@
 """MuJoCo UR5 human-robot collaboration simulator (LeRobot env plugin).
 
-Gym ids: lerobot_env_ur5hrc/{PHRIObstacle,RemoteHandover,GuidedPlace}-v0.
+Gym ids: lerobot_env_ur5hrc/{PHRIObstacle,RemoteHandover,GuidedPlace,WritingAssist}-v0.
 LeRobot: `--env.type=ur5_hrc --env.task=GuidedPlace-v0` (see lerobot_config.py).
 """
 

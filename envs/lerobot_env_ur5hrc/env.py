@@ -40,15 +40,18 @@ class UR5HRCEnv(gym.Env):
         render_cameras: bool = True,
         render_mode: str = "rgb_array",
         ft_noise: bool = True,
+        task_options: dict | None = None,
     ):
         if render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']}, got {render_mode!r}")
-        if not isinstance(image_size, int) or image_size < 16:
+        # numpy integers (a size read from an array or a config) are ints too; a bool is not a size.
+        if isinstance(image_size, bool) or not isinstance(image_size, (int, np.integer)) or image_size < 16:
             raise ValueError(f"image_size must be an int >= 16, got {image_size!r}")
+        image_size = int(image_size)
         if not isinstance(obs_window, int) or obs_window < 2:
             raise ValueError(f"obs_window (T_obs, 100 Hz samples per history) must be an int >= 2, got {obs_window!r}")
         self.task_name = task
-        self._task = make_task(task)
+        self._task = make_task(task, task_options)  # e.g. WritingAssist's {"letters": "K"}
         self.profile = get_profile(human_profile)
         self.render_mode = render_mode
         self.render_cameras = render_cameras
@@ -72,6 +75,7 @@ class UR5HRCEnv(gym.Env):
         self.task = ""  # the language instruction of the current episode (LeRobot reads `task`)
         self._last_front: np.ndarray | None = None
         self._stages_reached = 0  # the task's stages reached so far this episode (the reward's numerator)
+        self._was_reset = False  # the task builds its scene and human in reset(): step() needs them
 
     # ------------------------------------------------------------------ API
     @property
@@ -88,14 +92,18 @@ class UR5HRCEnv(gym.Env):
         self._task.reset(self.sim, self.np_random, self.profile)
         self.task = self._task.instruction
         self._stages_reached = 0
+        self._was_reset = True
         return self._observation(), self._info(intent_changed=False)
 
     def step(self, action):
+        if not self._was_reset:
+            raise RuntimeError("call reset() before step(): the episode's scene and human are made in reset()")
         target = self._check_action(action)
         self.sim.set_target(target[:3], target[3:6], target[6])
         t_before = self.sim.data.time
         self.sim.run_ticks(TICKS_PER_STEP)
         self._task.update(self.sim)
+        self.task = self._task.instruction  # a task may speak a new instruction mid-episode (WritingAssist)
         t_now = self.sim.data.time
         intent_changed = any(t_before < tc <= t_now for tc in self._task.human.intent_change_times)
         success = self._task.is_success(self.sim)
@@ -169,5 +177,6 @@ class UR5HRCEnv(gym.Env):
             "f_h_ticks": trace[:, 0:3],
             "f_r_ticks": trace[:, 3:6],
             "ee_pos_ticks": trace[:, 6:9],
+            **self._task.extra_info(sim),
         }
 

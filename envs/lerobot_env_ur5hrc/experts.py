@@ -17,7 +17,7 @@ the layout, so a policy can imitate them (the imitation gap of a privileged expe
 
 import numpy as np
 
-from .sim import SHAPE_HALF_HEIGHT
+from .sim import MARKER, MARKER_HALF_LENGTH, SHAPE_HALF_HEIGHT
 from .tasks.base import MODE_PHYSICAL, OBJECT_AREA
 
 LOOKAHEAD = 0.15  # s ahead on the human's latent trajectory
@@ -155,7 +155,84 @@ class GuidedPlaceExpert(_Expert):
         return self._action(_toward(sim.ee_pos, slot + np.array([0.0, 0.0, 0.2]), 0.01), 0.0, self.yaw)
 
 
-EXPERTS = {"PHRIObstacle": PHRIObstacleExpert, "RemoteHandover": RemoteHandoverExpert, "GuidedPlace": GuidedPlaceExpert}
+class WritingAssistExpert(_Expert):
+    """Pull the marker out and hold it up; bring the handle to the reaching hand; go with the writing hand;
+    hold still once it lets go; when asked, stand the marker back in its slot."""
+
+    GRASP_BELOW_TOP = 0.02  # m, TCP below the marker's top: the fingers close on its upper end
+    MARKER_OUT_TCP_HEIGHT = 0.26  # m, where the marker is held up, out of the holder, waiting for the hand
+    PLACE_CLEARANCE = 0.003  # m, the marker's end above the table it aims for
+    RELEASE_HEIGHT = 0.008  # m: open once the end is this low (joint friction leaves the arm a few mm short)
+
+    def reset(self) -> None:
+        super().reset()
+        self.hold: np.ndarray | None = None
+
+    def __call__(self, obs) -> np.ndarray:
+        task, sim = self.task, self.sim
+        if task.phase == "fetch":
+            return self._fetch_marker()
+        if task.phase == "bring":
+            return self._action(_toward(sim.ee_pos, task.human.hand_pos - (sim.handle_pos - sim.ee_pos)), 1.0)
+        if task.phase == "write":
+            return self._action(self._follow_human(), 1.0)
+        if task.phase == "wait":  # nothing asked yet: stay where the human left the arm
+            if self.hold is None:
+                self.hold = sim.ee_pos.copy()
+            return self._action(self.hold, 1.0)
+        return self._put_back()
+
+    def _fetch_marker(self) -> np.ndarray:
+        sim = self.sim
+        tcp, marker = sim.ee_pos, sim.object_pos(MARKER)
+        grasp = marker + np.array([0.0, 0.0, MARKER_HALF_LENGTH - self.GRASP_BELOW_TOP])
+        if self.phase == "start":
+            self.phase = "approach"
+        if self.phase == "approach":
+            above = grasp + np.array([0.0, 0.0, 0.08])
+            if np.linalg.norm(above - tcp) < 0.01:
+                self.phase = "descend"
+            return self._action(_toward(tcp, above), 0.0)
+        if self.phase == "descend":
+            if np.linalg.norm(grasp - tcp) < 0.004 and np.linalg.norm(sim.ee_vel) < 0.02:
+                self.phase, self.counter = "close", 0
+            return self._action(_toward(tcp, grasp, 0.02), 0.0)
+        if self.phase == "close":
+            self.counter += 1
+            if sim.held_object == MARKER:
+                self.phase = "lift"
+            elif self.counter > 10:  # missed: open and try again
+                self.phase = "start"
+            return self._action(tcp, 1.0)
+        # Lifted straight up, out of the holder, then held there until the hand reaches out.
+        return self._action(_toward(tcp, np.array([tcp[0], tcp[1], self.MARKER_OUT_TCP_HEIGHT])), 1.0)
+
+    def _put_back(self) -> np.ndarray:
+        task, sim = self.task, self.sim
+        if self.phase != "release" and sim.held_object == MARKER:
+            hold_offset = sim.marker_tip() - sim.ee_pos
+            down = task.slot + np.array([0.0, 0.0, self.PLACE_CLEARANCE]) - hold_offset
+            above = down + np.array([0.0, 0.0, 0.06])
+            if self.phase != "lower":
+                if np.linalg.norm(above - sim.ee_pos) < 0.01:
+                    self.phase = "lower"
+                return self._action(_toward(sim.ee_pos, above), 1.0)
+            tip = sim.marker_tip()
+            if (tip[2] < self.RELEASE_HEIGHT and np.linalg.norm(tip[:2] - task.slot[:2]) < 0.004
+                    and np.linalg.norm(sim.ee_vel) < 0.02):
+                self.phase = "release"
+            return self._action(_toward(sim.ee_pos, down, 0.015), 1.0)
+        # Open, wait for the fingers to clear the marker, then back off upwards.
+        if self.phase != "release":
+            self.phase, self.counter = "release", 0
+        self.counter += 1
+        if self.counter <= 3:
+            return self._action(sim.ee_pos, 0.0)
+        return self._action(_toward(sim.ee_pos, sim.ee_pos + np.array([0.0, 0.0, 0.1]), 0.01), 0.0)
+
+
+EXPERTS = {"PHRIObstacle": PHRIObstacleExpert, "RemoteHandover": RemoteHandoverExpert, "GuidedPlace": GuidedPlaceExpert,
+           "WritingAssist": WritingAssistExpert}
 
 
 def make_expert(env) -> _Expert:

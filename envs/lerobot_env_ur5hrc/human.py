@@ -101,10 +101,11 @@ class ScriptedHuman:
     def _duration(self, start: np.ndarray, end: np.ndarray, speed_scale: float) -> float:
         return max(float(np.linalg.norm(end - start)) / (self.profile.speed * speed_scale), 0.4)
 
-    def move_to(self, end: np.ndarray, speed_scale: float = 1.0) -> None:
-        """Append a minimum-jerk segment (after the last one and the profile's dwell)."""
+    def move_to(self, end: np.ndarray, speed_scale: float = 1.0, pause: bool = True) -> None:
+        """Append a minimum-jerk segment (after the last one and, with `pause`, the profile's dwell: a
+        writer hesitates before a stroke, not at each corner inside it)."""
         last = self._segments[-1]
-        start_time = max(last.end_time + self.profile.dwell, self.time)
+        start_time = max(last.end_time + (self.profile.dwell if pause else 0.0), self.time)
         self._segments.append(
             MinJerkSegment(start_time, self._duration(last.end, end, speed_scale), last.end.copy(), end.copy())
         )

@@ -34,6 +34,8 @@ SHAPES = ("cube", "cylinder", "block")
 SHAPE_HALF_HEIGHT = {"cube": 0.02, "cylinder": 0.025, "block": 0.035}
 HIDDEN_GROUP = 4  # geom group the renderer never shows (inactive object shapes)
 OBSTACLE_GROUP = 3  # geom group of the obstacles: physical, hidden from the cameras
+MARKER = "marker"  # WritingAssist's marker body: graspable like the objects, never laid out with them
+MARKER_HALF_LENGTH = 0.06  # m, matches the marker geom in the MJCF
 
 
 def load_model() -> mujoco.MjModel:
@@ -56,12 +58,15 @@ class UR5Sim:
         self.finger_qpos = (m.joint("finger_left").qposadr[0], m.joint("finger_right").qposadr[0])
         self.grasp_eq = m.equality("grasp").id
         self.object_names = [f"obj_{i}" for i in range(N_OBJECTS)]
-        self.object_bodies = {n: m.body(n).id for n in self.object_names}
+        graspable = [*self.object_names, MARKER]
+        self.object_bodies = {n: m.body(n).id for n in graspable}
         self.shape_geoms = {n: {s: m.geom(f"{n}_{s}").id for s in SHAPES} for n in self.object_names}
         self._geom_to_object = {g: n for n, geoms in self.shape_geoms.items() for g in geoms.values()}
+        self._geom_to_object[m.geom(MARKER).id] = MARKER
         self.object_qpos = {n: m.jnt_qposadr[m.body_jntadr[b]] for n, b in self.object_bodies.items()}
         self.object_dof = {n: m.jnt_dofadr[m.body_jntadr[b]] for n, b in self.object_bodies.items()}
         self._active_geom = {n: self.shape_geoms[n][SHAPES[0]] for n in self.object_names}
+        self._active_geom[MARKER] = m.geom(MARKER).id
         self._obstacle_sensors = [m.sensor_adr[m.sensor(f"hit_obstacle_{kind}").id] for kind in ("low", "high")]
         self.controller = CartesianImpedanceController(gains, m.actuator_ctrlrange[:ARM_DOF, 1].copy())
         self.ft = FTSensor(m, self.data, ft_noise_std, max_ticks=FT_BATCH_TICKS)
@@ -179,6 +184,10 @@ class UR5Sim:
             if active:
                 m.geom_rgba[geom] = rgba
                 self._active_geom[name] = geom
+        self.place_body(name, pos, yaw)
+
+    def place_body(self, name: str, pos: np.ndarray, yaw: float = 0.0) -> None:
+        """Put a free body (an object, the marker) upright at `pos`, turned by `yaw`, at rest."""
         adr, dof = self.object_qpos[name], self.object_dof[name]
         self.data.qpos[adr : adr + 3] = pos
         self.data.qpos[adr + 3 : adr + 7] = [np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
@@ -328,6 +337,14 @@ class UR5Sim:
 
     def object_pos(self, name: str) -> np.ndarray:
         return self.data.xpos[self.object_bodies[name]].copy()
+
+    def marker_axis(self) -> np.ndarray:
+        """Unit vector from the marker's tip to its cap."""
+        return self.data.xmat[self.object_bodies[MARKER]].reshape(3, 3)[:, 2].copy()
+
+    def marker_tip(self) -> np.ndarray:
+        """The marker's writing end."""
+        return self.object_pos(MARKER) - MARKER_HALF_LENGTH * self.marker_axis()
 
     def robot_force(self) -> np.ndarray:
         """f_r: the controller's commanded force at the EE, base frame."""

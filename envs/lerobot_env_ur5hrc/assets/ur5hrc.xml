@@ -168,6 +168,28 @@
       <geom name="goal_post" class="visual" type="cylinder" size="0.006 0.08" pos="0 0 -0.08" rgba="0.9 0.2 0.85 1"/>
     </body>
 
+    <!-- WritingAssist's marker: graspable like the objects, 12 cm long, standing upright. Parked on the z=0
+         contact plane behind the front camera in the other tasks (it rests there, so it costs no physics) -->
+    <body name="marker" pos="3 0.6 0.0605">
+      <freejoint/>
+      <inertial pos="0 0 0" mass="0.02" diaginertia="2.5e-5 2.5e-5 1e-6"/>
+      <geom name="marker" class="object" type="cylinder" size="0.009 0.06" rgba="0.95 0.95 0.95 1"/>
+      <geom name="marker_cap" class="visual" type="cylinder" size="0.0098 0.014" pos="0 0 0.047" rgba="0.85 0.1 0.1 1"/>
+      <geom name="marker_tip" class="visual" type="cylinder" size="0.0093 0.004" pos="0 0 -0.056" rgba="0.85 0.1 0.1 1"/>
+    </body>
+    <!-- Its holder (a block with the square slot the marker stands in) and the sheet the letter is written on:
+         visual only (the marker stands on the table; being in the slot is judged geometrically) -->
+    <body name="marker_holder" mocap="true" pos="3 -0.6 -0.749">
+      <geom class="visual" type="box" size="0.026 0.004 0.015" pos="0 0.022 0.015" rgba="0.2 0.35 0.7 1"/>
+      <geom class="visual" type="box" size="0.026 0.004 0.015" pos="0 -0.022 0.015" rgba="0.2 0.35 0.7 1"/>
+      <geom class="visual" type="box" size="0.004 0.018 0.015" pos="0.022 0 0.015" rgba="0.2 0.35 0.7 1"/>
+      <geom class="visual" type="box" size="0.004 0.018 0.015" pos="-0.022 0 0.015" rgba="0.2 0.35 0.7 1"/>
+      <geom class="visual" type="box" size="0.018 0.018 0.001" pos="0 0 0.001" material="slot"/>
+    </body>
+    <body name="writing_sheet" mocap="true" pos="3 -1 -0.749">
+      <geom class="visual" type="box" size="0.07 0.09 0.0005" pos="0 0 0.0005" rgba="0.97 0.97 0.94 1"/>
+    </body>
+
     <!-- Obstacles the policy cannot see (group 3, hidden by the renderer). Mocap: static, placed per episode -->
     <body name="obstacle_low" mocap="true" pos="3 -1.5 -0.5">
       <geom name="obstacle_low" class="obstacle" type="box" size="0.06 0.10 0.11"/>

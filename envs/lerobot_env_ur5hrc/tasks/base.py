@@ -79,6 +79,10 @@ class Task:
         """How many of `stages` before success hold now (the env keeps the episode's best)."""
         raise NotImplementedError
 
+    def extra_info(self, sim: UR5Sim) -> dict:
+        """Task-specific entries of the env's `info` (e.g. figures of a finished phase)."""
+        return {}
+
     def scene_goal(self, sim: UR5Sim) -> np.ndarray | None:
         """Where the current phase takes the TCP, when the cameras show it (a training label, never an
         observation); None when the goal is not in view or the human's hand is the goal."""
