@@ -21,6 +21,9 @@ from .keys import FORCE, MODE_PHYSICAL, STATE
 
 FORCE_SAMPLES = 5  # newest 100 Hz samples averaged: 50 ms, the F/T noise down to ~0.05 N
 DEADBAND_N = 0.5  # pushes below this are sensor noise, not intent
+# A push beyond the F/T sensor's range (a Robotiq FT300 reads +-300 N) is a fault, not a human: compliance
+# moves the set-point by at most this force over the stiffness.
+FORCE_RANGE_N = 300.0
 
 
 def human_push(units, force: Tensor, rotvec: Tensor) -> Tensor:
@@ -30,9 +33,11 @@ def human_push(units, force: Tensor, rotvec: Tensor) -> Tensor:
 
 
 def compliance_offset(push: Tensor, stiffness: float) -> Tensor:
-    """The set-point offset (B, 3) in metres: the push (B, 3) beyond the deadband over the stiffness (N/m)."""
+    """The set-point offset (B, 3) in metres: the push (B, 3) beyond the deadband, bounded by the sensor's
+    range, over the stiffness (N/m)."""
     norm = push.norm(dim=-1, keepdim=True)
-    return push * (1 - DEADBAND_N / norm.clamp_min(1e-9)).clamp_min(0) / stiffness
+    beyond = (norm.clamp_max(FORCE_RANGE_N) - DEADBAND_N).clamp_min(0)
+    return push / norm.clamp_min(1e-9) * beyond / stiffness
 
 
 class Acting:

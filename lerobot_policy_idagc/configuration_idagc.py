@@ -1,7 +1,8 @@
 """IDAGCConfig: the IDAGC policy's settings, the paper's first, this project's additions grouped below."""
 
 import logging
-from dataclasses import dataclass, field
+import math
+from dataclasses import dataclass, field, fields
 
 from lerobot.configs import NormalizationMode, PreTrainedConfig
 from lerobot.configs.types import FeatureType
@@ -196,6 +197,32 @@ class IDAGCConfig(PreTrainedConfig):
 
     def _validate_settings(self) -> None:
         acting, extras = self.acting, self.extras
+        positive = {"chunk_size": self.chunk_size, "n_action_steps": self.n_action_steps, "dim_model": self.dim_model,
+                    "n_layers": self.n_layers, "n_heads": self.n_heads, "dim_feedforward": self.dim_feedforward,
+                    "head_hidden_dim": self.head_hidden_dim, "intent_dim": self.intent_dim,
+                    "intent_heads": self.intent_heads, "intent_dim_feedforward": self.intent_dim_feedforward,
+                    "latent_dim": self.latent_dim, "spatial_softmax_keypoints": self.spatial_softmax_keypoints,
+                    "vision_norm_groups": self.vision_norm_groups, "obs_window": self.obs_window,
+                    "future_window": self.future_window, "force_conv_channels": self.force_conv_channels,
+                    "force_conv_layers": self.force_conv_layers}
+        if self.image_resize is not None:
+            positive["image_resize"] = self.image_resize
+        defaults = {f.name: f.default for f in fields(self)}
+        for name, value in positive.items():
+            if not isinstance(value, int) or value < 1:
+                default = "null" if defaults[name] is None else defaults[name]
+                raise ValueError(f"{name} must be a positive integer, got {value!r}: pass e.g. "
+                                 f"--policy.{name}={default}.")
+        for name in ("alpha", "beta", "gamma", "mode_weight", "kl_free_bits", "dropout", "optimizer_lr",
+                     "optimizer_weight_decay"):
+            value = getattr(self, name)
+            if not math.isfinite(value) or value < 0:
+                raise ValueError(f"{name} must be a finite number >= 0, got {value!r}.")
+        if self.dropout >= 1:
+            raise ValueError(f"dropout must lie in [0, 1), got {self.dropout}.")
+        coeff = self.temporal_ensemble_coeff
+        if coeff is not None and not math.isfinite(coeff):
+            raise ValueError(f"temporal_ensemble_coeff must be a finite number (or null for plain chunks), got {coeff}.")
         if self.n_obs_steps != 1:
             raise ValueError("IDAGC takes one observation step (history lives in the 100 Hz windows); "
                              f"got n_obs_steps={self.n_obs_steps}.")

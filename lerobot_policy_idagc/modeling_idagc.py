@@ -16,6 +16,7 @@ from .acting import Acting
 from .configuration_idagc import IDAGCConfig
 from .ema import WeightAverage
 from .ensembling import TemporalEnsembler
+from .input_checks import check_batch
 from .model_card import idagc_model_card
 from .network import IDAGCNetwork
 
@@ -158,6 +159,7 @@ class IDAGCPolicy(PreTrainedPolicy):
     def select_action(self, batch: dict[str, Tensor], **kwargs) -> Tensor:
         """(B, A): the ensembled action (a model call every step), or the next queued one of a plain chunk."""
         self.eval()
+        check_batch(batch, self._queued_batch_size())
         if self.ensembler is not None:
             chunk, mode = self._chunk_and_mode(batch)
             return self.acting.action(self.ensembler.update(chunk), chunk, mode)
@@ -165,6 +167,13 @@ class IDAGCPolicy(PreTrainedPolicy):
             chunk = self.predict_action_chunk(batch)[:, : self.config.n_action_steps]
             self._action_queue.extend(chunk.transpose(0, 1))
         return self._action_queue.popleft()
+
+    def _queued_batch_size(self) -> int | None:
+        """The batch size of the actions held since the last reset (ensemble or queue), None when empty."""
+        if self.ensembler is not None:
+            held = self.ensembler.weighted_sum
+            return None if held is None else held.shape[0]
+        return self._action_queue[0].shape[0] if self._action_queue else None
 
     @torch.no_grad()
     def predict_mode(self, batch: dict[str, Tensor]) -> Tensor:

@@ -1,6 +1,6 @@
 """IDAGC pre/post-processing: normalization of every input and the cached task embedding.
 
-Pre:  rename -> add batch dim -> task string to MiniLM embedding -> device -> normalize
+Pre:  rename -> add batch dim -> check the raw observation -> task string to MiniLM embedding -> device -> normalize
 Post: unnormalize action -> cpu
 """
 
@@ -23,6 +23,7 @@ from lerobot.processor import (
 from . import keys
 from .configuration_idagc import IDAGCConfig
 from .encoders.language import EMBEDDING_DIM, TaskEmbeddingCache
+from .input_checks import ObservationCheckStep
 
 
 @ProcessorStepRegistry.register(name="idagc_task_embedding")
@@ -112,7 +113,10 @@ def make_idagc_pre_post_processors(
 ]:
     check_stats(config, dataset_stats)
     steps = make_default_policy_processor_steps(config, dataset_stats)
-    input_steps = [steps.rename_observations, steps.add_batch_dim]
+    image_shape = next(iter(config.image_features.values())).shape if config.image_features else None
+    check = ObservationCheckStep(image_shape=None if image_shape is None else list(image_shape),
+                                 obs_window=config.obs_window, resizes=config.image_resize is not None)
+    input_steps = [steps.rename_observations, steps.add_batch_dim, check]
     if config.use_language:
         input_steps.append(TaskEmbeddingProcessorStep(text_model_path=config.text_model_path))
     input_steps += [steps.to_device, steps.normalize]
