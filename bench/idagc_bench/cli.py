@@ -28,9 +28,10 @@ from tqdm.auto import tqdm
 
 from . import plots
 from .intent_data import episode_profiles, read_manifest, split_episodes
-from .results import build_results, write_results
+from .results import build_results, markdown_success_table, write_results
 from .runner import Runner, StageFailed
-from .sizes import (ABLATIONS, METHODS, PAPER_ACTING_FLAGS, PAPER_ACTING_ROW, SIZES, TASKS, TRAIN_SEED, RunSize,
+from .sizes import (ABLATIONS, HELD_OUT_LETTER_ROW, METHODS, PAPER_ACTING_FLAGS, PAPER_ACTING_ROW, SIZES, TRAIN_SEED,
+                    WRITING, RunSize,
                     seed_row, slug)
 from .train_log import parse_train_log
 
@@ -38,11 +39,14 @@ REPO_ID = "local/ur5hrc_report"
 TEST_FRACTION, SPLIT_SEED = 0.2, 0
 INTENT_METHOD = "IDAGC"  # the method whose checkpoint the intent and pHRI stages read
 INTENT_ROW, HIE_ALONE_ROW = "IDAGC (HIE)", "HIE alone (baselines' training)"
+PAPER_HIE_ROW = "IDAGC (HIE), true mode"
+PAPER_BASELINES = ["two-layer online (Cremer et al.)", "Bayesian MLP (Ma et al.)", "LSTM (Franceschi et al.)",
+                   "constant velocity"]
 
 
 def stage_record(runner: Runner, size: RunSize, out: Path) -> Path:
     root = out / "data"
-    wanted = size.episodes_per_task * len(size.record_tasks)
+    wanted = size.episodes_per_task * len(size.recorded_tasks)
     manifest = read_manifest(root)
     if manifest and manifest.get("action_noise", 0.0) != size.action_noise:
         raise StageFailed(f"stage 'record': {root} was recorded with action noise {manifest.get('action_noise', 0.0)} m, "
@@ -53,7 +57,7 @@ def stage_record(runner: Runner, size: RunSize, out: Path) -> Path:
     have = len(manifest["episodes"]) if manifest else 0
     if have >= wanted:
         return root
-    args = ["ur5hrc-record", "--task", *size.record_tasks, "--episodes", str(wanted - have), "--root", str(root),
+    args = ["ur5hrc-record", "--task", *size.recorded_tasks, "--episodes", str(wanted - have), "--root", str(root),
             "--repo-id", REPO_ID, "--human-profile", "mixed", "--seed", str(size.record_seed),
             "--image-size", str(size.image_size), "--video" if size.video else "--no-video",
             "--action-noise", str(size.action_noise), "--settle-steps", str(size.settle_steps)]
@@ -113,21 +117,25 @@ def stage_train(runner: Runner, size: RunSize, out: Path, root: Path, method: st
         f"--dataset.episodes=[{','.join(map(str, train_episodes))}]",
         "--dataset.use_imagenet_stats=false", f"--output_dir={run_dir}", f"--steps={size.train_steps}",
         f"--batch_size={size.batch_size}", "--num_workers=0" if device == "cpu" else "--num_workers=4",
-        f"--save_freq={size.train_steps}", f"--log_freq={max(1, size.train_steps // 30)}",
+        f"--save_freq={size.train_steps // size.curve_checkpoints}", f"--log_freq={max(1, size.train_steps // 30)}",
         "--policy.push_to_hub=false", f"--policy.device={device}", "--wandb.enable=false", f"--seed={seed}",
     ], threads=size.train_threads if device == "cpu" else None)
     return checkpoint
 
 
 def stage_eval(runner: Runner, size: RunSize, out: Path, checkpoint: Path, method: str, device: str,
-               policy_flags: tuple[str, ...] = ()) -> dict:
-    """{task: {"success": %, "progress": %, "episodes": n}} of one trained method, from lerobot-eval's eval_info.json.
+               policy_flags: tuple[str, ...] = (), episodes: int | None = None, tasks: tuple[str, ...] | None = None,
+               env_flags: tuple[str, ...] = ()) -> dict:
+    """{task: {"success": %, "progress": %, "episodes": n, "episode_successes": [0/1 per episode]}} of one
+    trained method, from lerobot-eval's eval_info.json.
 
     progress is the mean over episodes of the share of the task's stages reached: the env's reward is that
-    share, so lerobot-eval's avg_max_reward is it. `policy_flags` override the checkpoint's config.
+    share, so lerobot-eval's avg_max_reward is it. `policy_flags` override the checkpoint's config, `env_flags`
+    the env's; `episodes` and `tasks` replace the size's.
     """
     results = {}
-    for task in TASKS:
+    episodes = episodes or size.eval_episodes
+    for task in tasks or size.tasks:
         eval_dir = out / "eval" / slug(method) / task
         info_path = eval_dir / "eval_info.json"
         if not info_path.is_file():
@@ -135,14 +143,16 @@ def stage_eval(runner: Runner, size: RunSize, out: Path, checkpoint: Path, metho
                 shutil.rmtree(eval_dir)
             runner.run(f"eval_{slug(method)}_{task}", [
                 "lerobot-eval", f"--policy.path={checkpoint}", "--env.type=ur5_hrc", f"--env.task={task}",
-                f"--env.image_size={size.image_size}", f"--eval.n_episodes={size.eval_episodes}",
-                f"--eval.batch_size={size.eval_batch_size}", "--eval.use_async_envs=false", f"--policy.device={device}",
-                f"--seed={size.eval_seed}", f"--output_dir={eval_dir}", *policy_flags,
+                f"--env.image_size={size.image_size}", f"--eval.n_episodes={episodes}",
+                f"--eval.batch_size={min(size.eval_batch_size, episodes)}", "--eval.use_async_envs=false", f"--policy.device={device}",
+                f"--seed={size.eval_seed}", f"--output_dir={eval_dir}", *policy_flags, *env_flags,
                 *([f"--env.episode_length={size.eval_episode_length}"] if size.eval_episode_length else []),
             ])
-        overall = json.loads(info_path.read_text())["overall"]
+        info = json.loads(info_path.read_text())
+        overall = info["overall"]
         results[task] = {"success": overall["pc_success"], "progress": 100.0 * overall["avg_max_reward"],
-                         "episodes": overall["n_episodes"]}
+                         "episodes": overall["n_episodes"],
+                         "episode_successes": [int(s) for t in info["per_task"] for s in t["metrics"]["successes"]]}
     return results
 
 
@@ -156,6 +166,10 @@ def stage_methods(runner: Runner, size: RunSize, out: Path, root: Path, split: d
         if method == INTENT_METHOD and size.eval_paper_acting:
             evaluations[PAPER_ACTING_ROW] = stage_eval(runner, size, out, checkpoints[method], PAPER_ACTING_ROW,
                                                        device, PAPER_ACTING_FLAGS)
+        if method == INTENT_METHOD and size.held_out_letter and WRITING in size.tasks:
+            evaluations[HELD_OUT_LETTER_ROW] = stage_eval(
+                runner, size, out, checkpoints[method], HELD_OUT_LETTER_ROW, device, tasks=(WRITING,),
+                env_flags=(f"--env.letters={size.held_out_letter}",))
     for seed in size.repeat_seeds:
         row = seed_row(INTENT_METHOD, seed)
         checkpoints[row] = stage_train(runner, size, out, root, INTENT_METHOD, device, split["train_episodes"], seed)
@@ -163,13 +177,31 @@ def stage_methods(runner: Runner, size: RunSize, out: Path, root: Path, split: d
     return checkpoints, evaluations
 
 
+def stage_curve(runner: Runner, size: RunSize, out: Path, checkpoint: Path, device: str) -> list[dict]:
+    """Success of IDAGC's intermediate checkpoints (lerobot-train saves curve_checkpoints of them), with
+    curve_episodes per task, and of the last one: where underfitting shows, success still climbs."""
+    points = []
+    for step_dir in sorted(checkpoint.parent.parent.glob("[0-9]*")):
+        step = int(step_dir.name)
+        if step_dir.resolve() == checkpoint.parent.resolve():
+            continue  # the last checkpoint: its full evaluation is the success table's
+        row = f"{INTENT_METHOD} at step {step}"
+        results = stage_eval(runner, size, out, step_dir / "pretrained_model", row, device,
+                             episodes=size.curve_episodes)
+        points += [{"step": step, "task": t, "success": r["success"], "episodes": r["episodes"]}
+                   for t, r in results.items()]
+    return points
+
+
 def stage_intent(runner: Runner, size: RunSize, out: Path, root: Path, split: dict, checkpoint: Path,
                  device: str) -> dict:
     """Table II on split.json: every predictor trains on its train episodes and is scored on the test episodes
     and, as their own slice, the held-out profile's episodes."""
     result_path = out / "intent.json"
-    if result_path.is_file() and json.loads(result_path.read_text()).get("split") == split:
-        return json.loads(result_path.read_text())
+    if result_path.is_file():
+        cached = json.loads(result_path.read_text())
+        if cached.get("split") == split and "paper" in cached:  # one from an older report lacks the paper's table
+            return cached
     from .baselines import ALL_BASELINES
     from .hie import HIEPredictor
     from .hie_alone import HIEAlone
@@ -187,11 +219,36 @@ def stage_intent(runner: Runner, size: RunSize, out: Path, root: Path, split: di
     scored = data.of_episodes(split["test_episodes"] + split["held_out_episodes"])
     rows = evaluate(predictors, train, scored, split["held_out_profile"])
     example = _intent_example(test, predictors, predict)
+    paper = _paper_protocol(size, checkpoint, root, device, train, test)
     runner.note("intent", f"in-process: Table II on {root}, episodes of {out / 'split.json'}", time.time() - start)
     result = {"rows": rows, "train_frames": len(train), "test_frames": len(test), "held_out_frames": len(held_out),
-              "example": example, "split": split}
+              "example": example, "split": split, "paper": paper}
     result_path.write_text(json.dumps(result, indent=1) + "\n")
     return result
+
+
+def _paper_protocol(size: RunSize, checkpoint: Path, root: Path, device: str, train, test) -> dict:
+    """Table II as the paper measures it (paper_protocol.py): PHRIObstacle's physical frames, 10 ms and 0.1 s."""
+    from .baselines import BayesianMLPBaseline, ConstantVelocityBaseline, LSTMBaseline
+    from .baselines.online_mlp import OnlineMLPBaseline
+    from .hie import HIEPredictor
+    from .hie_alone import HIEAlone
+    from .paper_protocol import SHORT_HORIZON, paper_rows, physical_frames
+
+    train, test = physical_frames(train), physical_frames(test)
+    if not len(train) or not len(test):
+        return {"rows": [], "train_frames": len(train), "test_frames": len(test)}
+    horizon, epochs = SHORT_HORIZON, size.intent_epochs
+    predictors = {
+        PAPER_HIE_ROW: HIEPredictor(checkpoint, REPO_ID, root, device, gate_with_label=True),
+        f"{INTENT_ROW}, its mode head's gating": HIEPredictor(checkpoint, REPO_ID, root, device),
+        "HIE alone": HIEAlone(horizon=horizon, epochs=epochs, batch_size=64),
+        "two-layer online (Cremer et al.)": OnlineMLPBaseline(horizon=horizon, hidden=64, epochs=epochs),
+        "Bayesian MLP (Ma et al.)": BayesianMLPBaseline(horizon=horizon, epochs=epochs),
+        "LSTM (Franceschi et al.)": LSTMBaseline(horizon=horizon, epochs=epochs),
+        "constant velocity": ConstantVelocityBaseline(horizon=horizon),
+    }
+    return {"rows": paper_rows(predictors, train, test), "train_frames": len(train), "test_frames": len(test)}
 
 
 def stage_phri(runner: Runner, size: RunSize, out: Path, checkpoint: Path, device: str) -> dict:
@@ -248,29 +305,12 @@ def _held_out_section(intent: dict, columns: list[str]) -> str:
             + _table(rows, columns))
 
 
-def seed_spread(results: dict, seeds: tuple[int, ...]) -> list[dict]:
-    """One row per task: IDAGC's mean over its training seeds and their range, from {row: {task: %}}."""
-    per_seed = [results[seed_row(INTENT_METHOD, s)] for s in seeds]
-    return [{"task": t.removesuffix("-v0"), "seeds": ", ".join(map(str, seeds)),
-             "mean": round(float(np.mean([r[t] for r in per_seed])), 1),
-             "min": min(r[t] for r in per_seed), "max": max(r[t] for r in per_seed)} for t in TASKS]
-
-
-def _seed_section(success: dict, size: RunSize) -> str:
-    if not size.repeat_seeds:
-        return ""
-    seeds = (TRAIN_SEED, *size.repeat_seeds)
-    return (f"IDAGC trained with {len(seeds)} seeds (`--seed` of lerobot-train; same data, steps and batch): "
-            f"success % over them. A difference between rows smaller than this range is run-to-run noise.\n\n"
-            + _table(seed_spread(success, seeds), ["task", "seeds", "mean", "min", "max"]) + "\n")
-
-
 def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, evaluations: dict, intent: dict,
-                 phri: dict) -> Path:
+                 phri: dict, curve: list[dict]) -> Path:
     from lerobot_env_ur5hrc.tasks import TASKS as TASK_RULES
 
     from .intent_eval import held_out_slice, ratio_to_best_baseline
-    from .phri_eval import markdown_table, plot_phri
+    from .phri_eval import DEFINITIONS, PHASE_WINDOW, markdown_table, plot_phri
 
     report_dir.mkdir(parents=True, exist_ok=True)
     manifest = read_manifest(root) or {"episodes": []}
@@ -278,10 +318,12 @@ def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, evaluat
     train_rows = parse_train_log(train_log) if train_log.is_file() else []
     if train_rows:
         plots.loss_curve(train_rows, report_dir / "train_loss.png")
+    plots.success_curve(curve, report_dir / "success_curve.png")
+    results = build_results(size, evaluations, intent, phri, TRAIN_SEED, curve)
     success, progress = ({m: {t: r[key] for t, r in per_task.items()} for m, per_task in evaluations.items()}
                          for key in ("success", "progress"))
     stage_rows = [{"task": t.removesuffix("-v0"), "stages": " → ".join(TASK_RULES[t.removesuffix("-v0")].stages)}
-                  for t in TASKS]
+                  for t in size.tasks]
     plots.success_bars(success, report_dir / "success.png")
     ex = intent["example"]
     plots.intent_around_change(
@@ -334,24 +376,32 @@ Last logged: {", ".join(f"{k} {v:.4g}" for k, v in last_loss.items() if k != "st
 
 ![losses](train_loss.png)
 
+Success while training (`lerobot-eval` of the intermediate checkpoints, {size.curve_episodes} episodes per task;
+the last point is the full evaluation below): a curve still climbing at the end means the run underfits.
+
+![success while training](success_curve.png)
+
 ## Task success (`lerobot-eval`, {size.eval_episodes} episodes per task, seeds from {size.eval_seed}, in %)
 
 Every method trained with the same data, steps and batch size. "{PAPER_ACTING_ROW}" is IDAGC's checkpoint
 acting in physical interaction as the paper does, on the temporal ensemble of the action head's set-points
 (`{" ".join(PAPER_ACTING_FLAGS)}`). The ablations, where run (`--ablations`), train IDAGC with one part removed:
-{"; ".join(f'"{m}" `{" ".join(METHODS[m][1:])}`' for m in ABLATIONS)} ("no FiLM" is BAKU-like).
+{"; ".join(f'"{m}" `{" ".join(METHODS[m][1:])}`' for m in ABLATIONS)}.
 
 {_table([{"method": m, **{t.removesuffix("-v0"): v for t, v in s.items()}} for m, s in success.items()],
-         ["method", *(t.removesuffix("-v0") for t in TASKS)])}
+         ["method", *(t.removesuffix("-v0") for t in size.tasks)])}
 
-{_seed_section(success, size)}
+Mean over IDAGC's training seeds with a 95 % interval (bootstrap over seeds, then episodes within each seed),
+each seed's value in brackets. Two rows differ where their intervals do not overlap.
+
+{markdown_success_table(results)}
 ![success](success.png)
 
 Progress: the share of a task's stages an episode reached, mean over the episodes, in % (the env's reward is
 that share; lerobot-eval's `avg_max_reward`). It shows how far a policy gets where it does not succeed.
 
 {_table([{"method": m, **{t.removesuffix("-v0"): v for t, v in p.items()}} for m, p in progress.items()],
-         ["method", *(t.removesuffix("-v0") for t in TASKS)])}
+         ["method", *(t.removesuffix("-v0") for t in size.tasks)])}
 
 {_table(stage_rows, ["task", "stages"])}
 
@@ -367,6 +417,17 @@ human changed intent.
 
 e_avg / best baseline e_avg (goals: <= 0.33 overall, <= 0.13 after intent changes):
 {chr(10).join(f"- {name}: " + ", ".join(f"{k} {v:.2f}" for k, v in sorted(r.items())) for name, r in ratios.items() if r)}
+
+### As the paper measures it
+
+PHRIObstacle's physical-interaction frames of the same split ({intent["paper"]["train_frames"]} train,
+{intent["paper"]["test_frames"]} test), 100 Hz, horizons of one sample and of 0.1 s, position error in mm;
+the baselines are trained for 0.1 s, every method is gated by the true mode, and "{INTENT_ROW}, its mode
+head's gating" acts as the policy does.
+
+{_table(intent["paper"]["rows"], ["method", "horizon", "frames", "e_avg_mm", "e_max_mm"])}
+
+e_avg / best baseline's (goal <= 0.33; the paper: 0.13): {_paper_ratio(intent)}
 
 "{HIE_ALONE_ROW}" is the policy's HIE architecture trained on its own, with the baselines' inputs, loop
 and {size.intent_epochs} epochs (batch 64): it separates the architecture from the joint training budget of the policy.
@@ -384,14 +445,15 @@ Held-out human profile:
 ## Physical interaction quality (the paper's Fig. 5)
 
 Closed loop on PHRIObstacle-v0, seeds {phri["seeds"][0]}..{phri["seeds"][-1]} per profile (never recorded).
-theta, I_ASST and mu over the physical-interaction phase at 100 Hz, W (signed: negative when the robot drags
-the human) over the whole episode; "expert (privileged)" reads the human's hidden intent and is a reference.
+Window: {PHASE_WINDOW} (the paper scores full-time admittance over its whole run).
+{DEFINITIONS}
+"expert (privileged)" reads the human's hidden intent and is a reference.
 IDAGC acts in physical interaction with three inference-only switches: x, y, z set-points from the HIE's
 predicted hand trajectory (`--policy.acting.intent_setpoint_lookahead_s`), moved by the human's push over a stiffness
 (`--policy.acting.compliance_stiffness`), and the newest chunk instead of the temporal ensemble
 (`--policy.acting.newest_chunk_in_physical`). The "IDAGC without ..." rows are the same checkpoint with one switch off,
 "paper acting" with all three off; the defaults were chosen on seeds from 200000, which this table never uses.
-Goals: IDAGC theta < 60 deg, mu > 0.8, W <= 0.5x full-time admittance.
+Goals: IDAGC theta < 60 deg, mu > 0.8, W+ <= 0.5x full-time admittance's.
 
 {markdown_table([r for r in phri["rows"] if r["profile"] == "all"])}
 
@@ -407,8 +469,15 @@ Per profile:
 """
     path = report_dir / "index.md"
     path.write_text(text)
-    write_results(report_dir / "results.json", build_results(size, evaluations, intent, phri, TRAIN_SEED))
+    write_results(report_dir / "results.json", results)
     return path
+
+
+def _paper_ratio(intent: dict) -> str:
+    from .paper_protocol import ratio_to_best
+
+    ratios = ratio_to_best(intent["paper"]["rows"], PAPER_HIE_ROW, PAPER_BASELINES)
+    return ", ".join(f"{h} {r:.2f}" for h, r in ratios.items()) or "-"
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -419,7 +488,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--report-dir", type=Path, default=Path("report"), help="where index.md and PNGs go")
     parser.add_argument("--device", default="cpu", help="torch device for training and evaluation")
     parser.add_argument("--ablations", action="store_true",
-                        help="also train and evaluate IDAGC without HIE, force or FiLM (--size full always does)")
+                        help="also train and evaluate BAKU and IDAGC without HIE, force or FiLM (--size full always does)")
     parser.add_argument("--repeat-seeds", type=_seed_list, default=None, metavar="N,N",
                         help=f"also train IDAGC with these lerobot-train seeds (the first run's is {TRAIN_SEED}), "
                              "each its own row, and report the spread over seeds")
@@ -447,7 +516,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.fresh and out.exists():
         shutil.rmtree(out)
     runner = Runner(out)
-    with tqdm(total=6, desc="idagc-report", unit="stage") as bar:
+    with tqdm(total=7, desc="idagc-report", unit="stage") as bar:
 
         def stage(name, fn, *fn_args):
             bar.set_postfix_str(name)
@@ -461,9 +530,12 @@ def main(argv: list[str] | None = None) -> int:
             checkpoints, evaluations = stage("train + eval", stage_methods, runner, size, out, root, split,
                                              args.device)
             checkpoint = checkpoints[INTENT_METHOD]
+            curve = stage("curve", stage_curve, runner, size, out, checkpoint, args.device)
+            curve += [{"step": size.train_steps, "task": t, "success": r["success"], "episodes": r["episodes"]}
+                      for t, r in evaluations[INTENT_METHOD].items()]
             intent = stage("intent", stage_intent, runner, size, out, root, split, checkpoint, args.device)
             phri = stage("pHRI", stage_phri, runner, size, out, checkpoint, args.device)
-            path = stage("write", write_report, args.report_dir, out, size, root, evaluations, intent, phri)
+            path = stage("write", write_report, args.report_dir, out, size, root, evaluations, intent, phri, curve)
         except StageFailed as err:
             print(f"idagc-report: {err}", file=sys.stderr)
             return 1

@@ -18,7 +18,9 @@ from .intent_data import IntentSet
 
 class HIEPredictor:
     def __init__(self, checkpoint: str | Path, repo_id: str, root: str | Path, device: str = "cpu",
-                 n_samples: int = 20, batch_size: int = 64):
+                 n_samples: int = 20, batch_size: int = 64, gate_with_label: bool = False):
+        """`gate_with_label`: the `intent.mode` label selects the HIE's input instead of the mode head, so the
+        HIE is scored apart from the mode head, gated as the baselines are."""
         from lerobot.datasets.lerobot_dataset import LeRobotDataset
         from lerobot.processor import PolicyProcessorPipeline
 
@@ -30,7 +32,7 @@ class HIEPredictor:
             overrides={"device_processor": {"device": device}},
         )
         self.dataset = LeRobotDataset(repo_id, root=root)
-        self.n_samples, self.batch_size = n_samples, batch_size
+        self.n_samples, self.batch_size, self.gate_with_label = n_samples, batch_size, gate_with_label
         self._cache: dict[bytes, np.ndarray] = {}
 
     def fit(self, X, Y, mask=None):
@@ -43,7 +45,8 @@ class HIEPredictor:
             loader = DataLoader(Subset(self.dataset, data.index.tolist()), batch_size=self.batch_size)
             chunks = []
             for batch in loader:
-                futures = self.policy.predict_intent(self.preprocessor(batch), n_samples=self.n_samples)
+                mode = batch["intent.mode"].reshape(-1) if self.gate_with_label else None
+                futures = self.policy.predict_intent(self.preprocessor(batch), n_samples=self.n_samples, mode=mode)
                 chunks.append(futures.float().cpu().numpy())  # (B, K, T, 6)
             self._cache = {key: np.concatenate(chunks).transpose(1, 0, 2, 3)}  # (K, N, T, 6)
         return self._cache[key]

@@ -37,6 +37,7 @@ class IntentSet:
     episode: np.ndarray  # (N,)
     index: np.ndarray  # (N,) dataset row index, to fetch full frames for the policy
     profile: np.ndarray  # (N,) str, "" when unknown
+    task: np.ndarray  # (N,) str, the recorded task (e.g. "PHRIObstacle-v0"), "" when unknown
     after_change: np.ndarray  # (N,) bool: within AFTER_CHANGE_S after an intent change
 
     def subset(self, keep: np.ndarray) -> "IntentSet":
@@ -75,6 +76,7 @@ def load_intent_set(root: str | Path) -> IntentSet:
     facts = _episode_facts(root)
     episode, frame = cols["episode_index"], cols["frame_index"]
     profile = np.array([facts.get(int(e), {}).get("human_profile", "") for e in episode])
+    task = np.array([facts.get(int(e), {}).get("task", "") for e in episode])
     window = int(round(AFTER_CHANGE_S * FPS))
     after_change = np.zeros(len(episode), dtype=bool)
     for e in np.unique(episode):
@@ -90,6 +92,7 @@ def load_intent_set(root: str | Path) -> IntentSet:
         episode=episode,
         index=np.arange(len(episode)),
         profile=profile,
+        task=task,
         after_change=after_change,
     )
 

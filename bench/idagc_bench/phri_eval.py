@@ -5,9 +5,10 @@ recorded), per human profile. Metrics (lerobot_env_ur5hrc/metrics.py) at 100 Hz
 from the simulator's per-tick histories (`info["f_h_ticks"]`, `f_r_ticks`,
 `ee_pos_ticks`):
 
-* theta (deg), I_ASST (N), mu: over the physical-interaction phase only (the
-  ticks of steps that ran in mode 2), as in the paper, for every method;
-* W (J): the human's work over the whole episode;
+* theta (deg), I_ASST (N), mu, W and W+ (J), every method over the same window:
+  the ticks of steps the task ran in physical interaction (its true mode 2), as
+  `PHASE_WINDOW` says in the report (the paper scores full-time admittance over
+  the whole run);
 * success: the task's own `is_success` (TCP at B after the release, no obstacle contact).
 
 Per-episode values are averaged over episodes (each episode weighs the same).
@@ -35,7 +36,7 @@ from tqdm.auto import tqdm
 import lerobot_env_ur5hrc  # noqa: F401  (registers the gym ids)
 from lerobot_env_ur5hrc.experts import make_expert
 from lerobot_env_ur5hrc.human import PROFILES, get_profile
-from lerobot_env_ur5hrc.metrics import assistance_level, human_work, interaction_angle, phri_summary
+from lerobot_env_ur5hrc.metrics import MIN_FORCE_N, assistance_level, interaction_angle, phri_summary
 from lerobot_env_ur5hrc.tasks.base import MODE_PHYSICAL
 
 from . import phri_controllers as baselines
@@ -44,7 +45,16 @@ from .sizes import PAPER_ACTING
 GYM_ID = "lerobot_env_ur5hrc/PHRIObstacle-v0"
 HELD_OUT_SEED_START = 100_000  # the recorder's seeds stay below this
 TICK_DT = 0.01  # s, one controller tick (100 Hz)
-METRIC_KEYS = ("theta_deg", "i_asst_n", "mu", "work_j", "success")
+METRIC_KEYS = ("theta_deg", "i_asst_n", "mu", "w_j", "w_pos_j", "success")
+PHASE_WINDOW = "the 100 Hz ticks of the steps the task ran in physical interaction (its true mode), for every method"
+DEFINITIONS = (
+    "theta = mean over the window of arccos(f_r . f_h / (|f_r| |f_h|)) where both forces exceed the "
+    f"{MIN_FORCE_N} N noise floor; I_ASST = mean of f_r . f_h / |f_h| where |f_h| exceeds it; "
+    "mu = T(theta < 90 deg) / T over the samples where the human pushes (|f_h| above the floor), a push the "
+    "robot does not answer (|f_r| below the floor) counting as not assisting; W = integral of f_h . dx (signed: "
+    "negative where the robot drags the human); W+ = integral of max(f_h . v, 0) dt, the human's effort, "
+    "the figure to rank by (a negative W never ranks best)."
+)
 
 
 @dataclass
@@ -83,12 +93,12 @@ def rollout(env: gym.Env, controller, seed: int) -> EpisodeTrace:
 
 
 def episode_metrics(trace: EpisodeTrace) -> dict:
-    """theta / I_ASST / mu over the physical-interaction ticks, W over the whole episode."""
+    """theta, I_ASST, mu, W and W+ over the physical-interaction ticks (PHASE_WINDOW)."""
     phys = trace.physical
-    summary = phri_summary(trace.f_h[phys], trace.f_r[phys], trace.x[phys])
+    summary = phri_summary(trace.f_h[phys], trace.f_r[phys], trace.x[phys], dt=TICK_DT)
     return {
-        "theta_deg": summary["theta_deg"], "i_asst_n": summary["i_asst_n"], "mu": summary["mu"],
-        "work_j": human_work(trace.f_h, trace.x), "success": float(trace.success),
+        **{k: summary[k] for k in ("theta_deg", "i_asst_n", "mu", "w_j", "w_pos_j")},
+        "success": float(trace.success),
         "steps": trace.steps, "phri_s": round(float(phys.sum()) * TICK_DT, 2),
     }
 
@@ -283,7 +293,7 @@ def _json_floats(values: np.ndarray) -> list:
     return [None if np.isnan(v) else round(float(v), 3) for v in values]
 
 
-TABLE_COLUMNS = ("method", "profile", "episodes", "theta_deg", "i_asst_n", "mu", "work_j", "success_rate")
+TABLE_COLUMNS = ("method", "profile", "episodes", "theta_deg", "i_asst_n", "mu", "w_j", "w_pos_j", "success_rate")
 
 
 def markdown_table(rows: list[dict]) -> str:

@@ -30,6 +30,17 @@ def loss_curve(rows: list[dict], path: Path) -> Path:
     return _save(fig, path)
 
 
+def success_curve(points: list[dict], path: Path) -> Path:
+    """points [{"step", "task", "success"}]: success % of the run's checkpoints against the training step."""
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    for task in sorted({p["task"] for p in points}):
+        steps, values = zip(*sorted((p["step"], p["success"]) for p in points if p["task"] == task))
+        ax.plot(steps, values, "o-", label=task.removesuffix("-v0"))
+    ax.set(xlabel="training step", ylabel="success (%)", ylim=(-5, 105), title="lerobot-eval success while training")
+    ax.legend()
+    return _save(fig, path)
+
+
 def success_bars(success: dict[str, dict[str, float]], path: Path) -> Path:
     """success[method][task] in %."""
     methods = list(success)

@@ -15,9 +15,10 @@ from pathlib import Path
 import numpy as np
 
 SCHEMA_VERSION = 1
+BOOTSTRAP_RESAMPLES = 2000
 INTENT_METRICS = ("e_avg_mm", "e_max_mm", "ade_0.1s_mm", "fde_0.1s_mm", "ade_0.5s_mm", "fde_0.5s_mm", "ade_1s_mm",
                   "fde_1s_mm", "min_ade_1s_mm")
-PHRI_METRICS = ("theta_deg", "i_asst_n", "mu", "w_j", "w_pos_j", "work_j", "success_rate", "episodes")
+PHRI_METRICS = ("theta_deg", "i_asst_n", "mu", "w_j", "w_pos_j", "success_rate", "episodes")
 SEEDED_ROW = re.compile(r"^(?P<method>.*) \(seed (?P<seed>\d+)\)$")
 
 
@@ -31,6 +32,21 @@ def commit() -> str:
         return sha.stdout.strip() + ("+dirty" if dirty else "")
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
+
+
+def bootstrap_interval(per_seed: list[list[int]], resamples: int = BOOTSTRAP_RESAMPLES, seed: int = 0) -> list[float]:
+    """95 % interval of the success rate (%) over training seeds and episodes: resample the seeds, then the
+    episodes within each drawn seed, so both the run-to-run and the episode-to-episode spread count."""
+    rng = np.random.default_rng(seed)
+    episodes = [np.asarray(e, dtype=float) for e in per_seed if len(e)]
+    if not episodes:
+        return [float("nan"), float("nan")]
+    means = np.empty(resamples)
+    for i in range(resamples):
+        drawn = rng.integers(len(episodes), size=len(episodes))
+        means[i] = np.mean([rng.choice(episodes[d], size=len(episodes[d])).mean() for d in drawn])
+    low, high = np.percentile(means, [2.5, 97.5]) * 100
+    return [float(low), float(high)]
 
 
 def success_by_method(evaluations: dict, train_seed: int) -> dict:
@@ -49,11 +65,12 @@ def success_by_method(evaluations: dict, train_seed: int) -> dict:
             per_seed = {str(seed): seeds[seed][task] for seed in sorted(seeds)}
             mean = {key: float(np.mean([r[key] for r in per_seed.values()])) for key in ("success", "progress")}
             mean["episodes"] = int(sum(r["episodes"] for r in per_seed.values()))
+            mean["ci95"] = bootstrap_interval([r.get("episode_successes", []) for r in per_seed.values()])
             methods[method][task] = {"per_seed": per_seed, "mean": mean}
     return methods
 
 
-def build_results(size, evaluations: dict, intent: dict, phri: dict, train_seed: int,
+def build_results(size, evaluations: dict, intent: dict, phri: dict, train_seed: int, curve: list[dict],
                   command: list[str] | None = None) -> dict:
     return {
         "schema_version": SCHEMA_VERSION,
@@ -63,8 +80,10 @@ def build_results(size, evaluations: dict, intent: dict, phri: dict, train_seed:
         "seeds": {"train": [train_seed, *size.repeat_seeds], "eval_from": size.eval_seed,
                   "record_from": size.record_seed},
         "success": success_by_method(evaluations, train_seed),
+        "curve": curve,
         "intent": [{"method": r["method"], "slice": r["slice"], "frames": r["frames"],
                     **{k: r[k] for k in INTENT_METRICS if k in r}} for r in intent["rows"]],
+        "intent_paper_protocol": intent.get("paper", {}).get("rows", []),
         "phri": [{"method": r["method"], "profile": r["profile"], **{k: r[k] for k in PHRI_METRICS if k in r}}
                  for r in phri["rows"]],
     }
@@ -76,16 +95,21 @@ def write_results(path: Path, results: dict) -> Path:
 
 
 def markdown_success_table(results: dict) -> str:
-    """Success % per method and task: the mean over training seeds, each seed's value in brackets."""
+    """Success % per method and task: the mean over training seeds [its 95 % interval] (each seed's value)."""
     methods = results["success"]
-    tasks = list(next(iter(methods.values())))
+    tasks = list(dict.fromkeys(t for per_task in methods.values() for t in per_task))
     lines = ["| method | " + " | ".join(t.removesuffix("-v0") for t in tasks) + " |", "|---|" + "---|" * len(tasks)]
     for method, per_task in methods.items():
         cells = []
         for task in tasks:
+            if task not in per_task:
+                cells.append("-")
+                continue
             entry = per_task[task]
             seeds = " / ".join(f"{r['success']:.0f}" for r in entry["per_seed"].values())
-            cells.append(f"{entry['mean']['success']:.0f}" + (f" ({seeds})" if len(entry["per_seed"]) > 1 else ""))
+            low, high = entry["mean"].get("ci95", [float("nan")] * 2)
+            interval = f" [{low:.0f}, {high:.0f}]" if np.isfinite(low) else ""
+            cells.append(f"{entry['mean']['success']:.0f}{interval}" + (f" ({seeds})" if len(entry["per_seed"]) > 1 else ""))
         lines.append(f"| {method} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 

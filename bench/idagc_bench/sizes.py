@@ -4,6 +4,8 @@ import re
 from dataclasses import dataclass, field, replace
 
 TASKS = ("PHRIObstacle-v0", "RemoteHandover-v0", "GuidedPlace-v0")
+WRITING = "WritingAssist-v0"  # all three modes in one episode (the paper's Figs. 7-8)
+HELD_OUT_LETTER_ROW = "IDAGC, held-out letter"
 
 # Method -> lerobot-train flags, all on the same data, steps and batch (the paper's Table I comparison).
 METHODS = {
@@ -11,14 +13,20 @@ METHODS = {
     "IDAGC no HIE": ["--policy.type=idagc", "--policy.use_intent=false", "--policy.extras.use_track_token=false",
                      "--policy.acting.intent_setpoint_lookahead_s=null"],
     "IDAGC no force": ["--policy.type=idagc", "--policy.use_force=false", "--policy.acting.compliance_stiffness=null"],
-    "IDAGC no FiLM": ["--policy.type=idagc", "--policy.use_film=false"],
+    "IDAGC without FiLM": ["--policy.type=idagc", "--policy.use_film=false"],
+    # BAKU (Haldar et al. 2024): FiLM ResNet-18 + MiniLM + GPT trunk + MLP head, chunking with temporal
+    # ensembling; that is IDAGC without the HIE, the track token, force and the mode head.
+    "BAKU": ["--policy.type=idagc", "--policy.use_intent=false", "--policy.use_force=false",
+             "--policy.use_mode_head=false", "--policy.extras.use_track_token=false",
+             "--policy.acting.intent_setpoint_lookahead_s=null", "--policy.acting.compliance_stiffness=null",
+             "--policy.acting.newest_chunk_in_physical=false"],
     # LeRobot's ACT, with IDAGC's chunk and ensembling; no ImageNet weights offline.
     "ACT": ["--policy.type=act", "--policy.pretrained_backbone_weights=null", "--policy.chunk_size=10",
             "--policy.n_action_steps=1", "--policy.temporal_ensemble_coeff=0.01"],
 }
 
 
-ABLATIONS = ("IDAGC no HIE", "IDAGC no force", "IDAGC no FiLM")
+ABLATIONS = ("BAKU", "IDAGC no HIE", "IDAGC no force", "IDAGC without FiLM")
 
 
 # IDAGC's checkpoint evaluated again with its acting switches of physical interaction off (the paper's
@@ -77,7 +85,10 @@ class RunSize:
     # Recording attempts cycle through these; a task named twice gets twice the episodes (sampling is per
     # frame). PHRIObstacle twice (80/40/40) scored 48 / 88 / 24 % at the CPU size against 40 / 96 / 60 % at
     # 40/40/40 (one run each, README); GuidedPlace's share of the frames fell from 53 to 42 %: each task once.
-    record_tasks: tuple[str, ...] = TASKS
+    record_tasks: tuple[str, ...] | None = None  # None: `tasks`
+    tasks: tuple[str, ...] = TASKS  # recorded, trained on and evaluated
+    # WritingAssist's letter that no recording holds, evaluated as its own row (lerobot-eval --env.letters).
+    held_out_letter: str | None = None
     # m: DART noise on the recording expert's executed set-points, so the data shows recoveries (ur5hrc-record)
     action_noise: float = 0.01
     settle_steps: int = 0  # expert steps recorded after each success (ur5hrc-record --settle-steps)
@@ -87,14 +98,29 @@ class RunSize:
     # More lerobot-train seeds of IDAGC, each its own row ("IDAGC (seed N)") on the same data: the run-to-run
     # spread that the comparisons of Table I must exceed to mean anything.
     repeat_seeds: tuple[int, ...] = ()
+    # IDAGC's intermediate checkpoints evaluated for the training curve (lerobot-train --save_freq is
+    # train_steps / curve_checkpoints), with this many episodes per task each.
+    curve_checkpoints: int = 3
+    curve_episodes: int = 10
 
     def __post_init__(self):
         if TRAIN_SEED in self.repeat_seeds or len(set(self.repeat_seeds)) != len(self.repeat_seeds):
             raise ValueError(f"size {self.name!r}: repeat_seeds {self.repeat_seeds} must be distinct and differ "
                              f"from the training seed {TRAIN_SEED}")
+        if self.curve_checkpoints < 1 or (self.curve_checkpoints > 1 and self.curve_episodes % min(
+                self.eval_batch_size, self.curve_episodes)):
+            raise ValueError(f"size {self.name!r}: curve_checkpoints must be >= 1 and eval_batch_size must divide "
+                             f"curve_episodes {self.curve_episodes}")
+        if self.train_steps % self.curve_checkpoints:
+            raise ValueError(f"size {self.name!r}: curve_checkpoints {self.curve_checkpoints} must divide "
+                             f"train_steps {self.train_steps}")
         if self.eval_episodes % self.eval_batch_size:
             raise ValueError(f"size {self.name!r}: eval_batch_size {self.eval_batch_size} must divide "
                              f"eval_episodes {self.eval_episodes} (lerobot-eval drops the remainder)")
+
+    @property
+    def recorded_tasks(self) -> tuple[str, ...]:
+        return self.record_tasks or self.tasks
 
     def with_ablations(self) -> "RunSize":
         """This size with the ablation rows of Table I added after its methods (idagc-report --ablations)."""
@@ -109,13 +135,13 @@ class RunSize:
 QUICK = RunSize(
     name="quick",
     methods=("IDAGC",),  # the whole story within README's 15-minute budget; comparisons from --size cpu up
-    episodes_per_task=6,
+    episodes_per_task=12,
     image_size=64,
-    train_steps=300,
+    train_steps=1500,
     batch_size=16,
-    eval_episodes=4,
+    eval_episodes=10,
     video=False,
-    eval_batch_size=4,
+    eval_batch_size=5,
     overrides={
         "idagc": dict(
             dim_model=64, n_layers=2, n_heads=4, dim_feedforward=128, head_hidden_dim=128,
@@ -125,8 +151,10 @@ QUICK = RunSize(
         ),
     },
     intent_epochs=15,
-    phri_seeds_per_profile=2,
-    held_out_profile="nominal",  # its 18 episodes hold no hesitant one
+    curve_checkpoints=1,  # within the 15-minute budget: the last checkpoint only
+    eval_paper_acting=False,
+    phri_seeds_per_profile=1,
+    held_out_profile=None,  # every episode trains: the quick run must end with a policy that works
 )
 
 # 1 s of the expert at rest after each success: the CPU-sized IDAGC trained without it sailed past B in
@@ -136,13 +164,14 @@ QUICK = RunSize(
 # (README, CPU runs 2-4): within the spread of training seeds.
 SETTLE_STEPS = 10
 
-# The largest run that fits a 2-core CPU in about 75 minutes (IDAGC and ACT only).
+# Three IDAGC seeds and ACT on 2 CPU cores: 2400 steps took 22-32 min with two trainings side by side, so
+# 4800 steps is about an hour each (`--resume` continues an interrupted one).
 CPU = RunSize(
     name="cpu",
     methods=("IDAGC", "ACT"),
     episodes_per_task=40,
     image_size=64,
-    train_steps=2400,
+    train_steps=4800,
     batch_size=24,
     eval_episodes=50,
     video=False,
@@ -158,6 +187,9 @@ CPU = RunSize(
     phri_seeds_per_profile=4,
     train_threads=2,
     settle_steps=SETTLE_STEPS,
+    repeat_seeds=(1001, 1002),
+    tasks=(*TASKS, WRITING),
+    held_out_letter="K",
 )
 
 FULL = RunSize(
@@ -171,6 +203,9 @@ FULL = RunSize(
     video=True,
     eval_batch_size=10,
     settle_steps=SETTLE_STEPS,
+    repeat_seeds=(1001, 1002),
+    tasks=(*TASKS, WRITING),
+    held_out_letter="K",
 )
 
 # Seconds-sized, for the report command's own test: proves every stage and file, measures nothing.
@@ -191,6 +226,10 @@ SMOKE = RunSize(
                       force_conv_channels=16),
     },
     intent_epochs=1,
+    curve_checkpoints=2,
+    curve_episodes=2,
+    tasks=(*TASKS, WRITING),
+    held_out_letter="K",
     eval_episode_length=5,
     phri_seeds_per_profile=1,
     phri_profiles=("nominal",),

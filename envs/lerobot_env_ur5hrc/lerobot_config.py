@@ -24,6 +24,8 @@ class UR5HRCEnvConfig(EnvConfig):
     obs_window: int = 50
     render_cameras: bool = True
     episode_length: int | None = None  # None: the task's own max_episode_steps
+    # WritingAssist's capitals to draw from (e.g. "K", the letter held out of training); None: the task's default.
+    letters: str | None = None
     features: dict[str, PolicyFeature] = field(default_factory=dict)
     features_map: dict[str, str] = field(default_factory=dict)
 
@@ -64,4 +66,6 @@ class UR5HRCEnvConfig(EnvConfig):
         }
         if self.episode_length is not None:
             kwargs["max_episode_steps"] = self.episode_length
+        if self.letters is not None:
+            kwargs["task_options"] = {"letters": self.letters}
         return kwargs

@@ -155,7 +155,7 @@ def test_closed_loop_comparison_of_all_three_methods_gives_finite_metrics(compar
     for method in methods:
         row = rows[(method, "hesitant")]
         assert row["episodes"] == 1 and row["success_rate"] in (0.0, 1.0)
-        for key in ("theta_deg", "i_asst_n", "mu", "work_j"):
+        for key in ("theta_deg", "i_asst_n", "mu", "w_j", "w_pos_j"):
             assert row[key] is not None and np.isfinite(row[key]), (method, key, row)
         assert 0.0 <= row["theta_deg"] <= 180.0 and 0.0 <= row["mu"] <= 1.0
         trace = comparison["traces"][method]

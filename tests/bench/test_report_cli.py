@@ -43,7 +43,8 @@ def test_results_json_holds_every_number_of_the_report(smoke_report):
     assert results["seeds"]["train"] == [1000, 1001] and results["seeds"]["eval_from"] == 100000
     idagc = results["success"]["IDAGC"]  # the seed-1001 row is grouped under its method
     assert "IDAGC (seed 1001)" not in results["success"] and "IDAGC, paper acting" in results["success"]
-    assert set(idagc) == {"PHRIObstacle-v0", "RemoteHandover-v0", "GuidedPlace-v0"}
+    assert set(idagc) == {"PHRIObstacle-v0", "RemoteHandover-v0", "GuidedPlace-v0", "WritingAssist-v0"}
+    assert set(results["success"]["IDAGC, held-out letter"]) == {"WritingAssist-v0"}
     for entry in idagc.values():
         assert set(entry["per_seed"]) == {"1000", "1001"}
         values = [r["success"] for r in entry["per_seed"].values()]
@@ -52,38 +53,43 @@ def test_results_json_holds_every_number_of_the_report(smoke_report):
     intent_methods = {r["method"] for r in results["intent"]}
     assert {"IDAGC (HIE)", "constant_velocity"} <= intent_methods
     assert all(set(INTENT_METRICS[:2]) <= set(r) for r in results["intent"])
+    for entry in idagc.values():
+        low, high = entry["mean"]["ci95"]
+        assert 0 <= low <= entry["mean"]["success"] <= high <= 100
+    curve_steps = sorted({p["step"] for p in results["curve"]})
+    assert curve_steps == [2, 4] and len(results["curve"]) == 8  # the step-2 checkpoint and the last, per task
     phri = {r["method"] for r in results["phri"] if r["profile"] == "all"}
     assert "full-time admittance" in phri and all({"theta_deg", "i_asst_n", "mu"} <= set(r) for r in results["phri"])
     table = markdown_success_table(results)
-    assert table.splitlines()[0] == "| method | PHRIObstacle | RemoteHandover | GuidedPlace |"
+    assert table.splitlines()[0] == "| method | PHRIObstacle | RemoteHandover | GuidedPlace | WritingAssist |"
     assert any(line.startswith("| IDAGC | ") and " / " in line for line in table.splitlines())
 
 
 def test_report_has_every_table_and_figure(smoke_report):
     report = smoke_report / "report"
-    for name in ("index.md", "train_loss.png", "success.png", "intent_example.png", "phri.png"):
+    for name in ("index.md", "train_loss.png", "success.png", "success_curve.png", "intent_example.png", "phri.png"):
         assert (report / name).is_file() and (report / name).stat().st_size > 0, name
     text = (report / "index.md").read_text()
     for heading in ("## Dataset", "## Training", "## Task success", "## Intent estimation",
                     "## Physical interaction quality", "## Commands"):
         assert heading in text, heading
     success_section = text.split("## Task success")[1].split("## Intent estimation")[0]
-    success_rows = [line for line in success_section.splitlines() if line.startswith("| IDAGC |")]
+    success_rows = [line for line in success_section.splitlines() if line.startswith("| IDAGC |") and "[" not in line]
     assert len(success_rows) == 2  # success, then progress (share of the task's stages reached)
     success, progress = ([float(v) for v in row.strip("|").split("|")[1:]] for row in success_rows)
-    for values in (success, progress):  # three task columns, each a parsable percentage
-        assert len(values) == 3 and all(0.0 <= v <= 100.0 for v in values)
+    for values in (success, progress):  # four task columns, each a parsable percentage
+        assert len(values) == 4 and all(0.0 <= v <= 100.0 for v in values)
     assert all(p >= s for s, p in zip(success, progress))  # a success reaches every stage
     paper_rows = [line for line in success_section.splitlines() if line.startswith("| IDAGC, paper acting |")]
-    assert len(paper_rows) == 2
+    assert len(paper_rows) == 3  # success, its interval, progress
     seed_rows = [line for line in success_section.splitlines() if line.startswith("| IDAGC (seed 1001) |")]
     assert len(seed_rows) == 2
-    spread = [line for line in success_section.splitlines() if re.match(r"\| \w+ \| 1000, 1001 \|", line)]
-    assert len(spread) == 3  # one per task: mean, min and max over the two seeds
+    (interval_row,) = [line for line in success_section.splitlines() if line.startswith("| IDAGC |") and "[" in line]
     seed_success = [float(v) for v in seed_rows[0].strip("|").split("|")[1:]]
-    for row, first, second in zip(spread, success, seed_success):
-        mean, low, high = (float(v) for v in row.strip("|").split("|")[2:])
-        assert (low, high) == (min(first, second), max(first, second)) and mean == pytest.approx((low + high) / 2)
+    for cell, first, second in zip(interval_row.strip("|").split("|")[1:], success, seed_success, strict=True):
+        mean, low, high, a, b = map(float, re.fullmatch(r" (\S+) \[(\S+), (\S+)\] \((\S+) / (\S+)\) ", cell).groups())
+        assert (a, b) == (round(first), round(second)) and low <= mean <= high
+        assert abs(mean - (first + second) / 2) <= 0.5
     assert "| PHRIObstacle | past the obstacle → guided to the goal → at the goal |" in success_section
     intent_rows = [line for line in text.splitlines() if re.match(r"\| (IDAGC \(HIE\)|lstm) \| all \|", line)]
     assert len(intent_rows) == 2
@@ -99,9 +105,11 @@ def test_every_number_traces_to_a_logged_command(smoke_report):
     commands = json.loads((out / "commands.json").read_text())
     stages = {c["stage"] for c in commands}
     assert {"record", "split", "train_idagc", "intent", "phri"} <= stages
-    assert {f"eval_idagc_{t}" for t in ("PHRIObstacle-v0", "RemoteHandover-v0", "GuidedPlace-v0")} <= stages
+    assert {f"eval_idagc_{t}" for t in ("PHRIObstacle-v0", "RemoteHandover-v0", "GuidedPlace-v0", "WritingAssist-v0")} <= stages
+    (letter,) = [c["command"] for c in commands if c["stage"].startswith("eval_idagc_held_out_letter")]
+    assert "--env.letters=K" in letter and "--env.task=WritingAssist-v0" in letter
     paper = [c["command"] for c in commands if c["stage"].startswith("eval_idagc_paper_acting_")]
-    assert len(paper) == 3 and all("--policy.acting.newest_chunk_in_physical=false" in c for c in paper)
+    assert len(paper) == 4 and all("--policy.acting.newest_chunk_in_physical=false" in c for c in paper)
     train = {c["stage"]: c["command"] for c in commands if c["stage"].startswith("train_")}
     assert "--seed=1000" in train["train_idagc"] and "--seed=1001" in train["train_idagc_seed_1001"]
     assert str(out / "train" / "idagc_seed_1001") in train["train_idagc_seed_1001"]
@@ -130,7 +138,7 @@ def test_policy_and_baselines_train_on_split_json_and_the_held_out_profile_is_re
         held_rows = [line for line in text.splitlines() if re.match(rf"\| [^|]+ \| {held_out} \|", line)]
         assert len(held_rows) == 6  # the policy's HIE, the HIE alone and four baselines
         ratio_lines = text.split("e_avg / best baseline e_avg")[1].split("\n\n")[0]
-        assert "- IDAGC (HIE): all" in ratio_lines and held_out not in ratio_lines
+        assert re.search(r"- IDAGC \(HIE\): .*\ball \d", ratio_lines) and held_out not in ratio_lines
     else:
         assert f"no episode of the held-out profile {split['held_out_profile']}" in text
 

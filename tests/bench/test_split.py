@@ -51,7 +51,8 @@ def _intent_set(profiles, after_change):
     n = len(profiles)
     return IntentSet(X=np.zeros((n, 5, 12), np.float32), Y=np.zeros((n, 100, 6), np.float32),
                      mask=np.ones((n, 100), np.float32), mode=np.zeros(n, np.int64), episode=np.arange(n),
-                     index=np.arange(n), profile=np.array(profiles), after_change=np.array(after_change))
+                     index=np.arange(n), profile=np.array(profiles), task=np.array([""] * n),
+                     after_change=np.array(after_change))
 
 
 def test_in_distribution_slices_leave_out_the_held_out_profile():

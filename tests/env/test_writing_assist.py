@@ -158,3 +158,17 @@ def test_bad_letters_profiles_and_options_are_clear_errors():
         gym.make(gym_id, render_cameras=False, task_options={"letter": "A"})
     with pytest.raises(ValueError, match="'GuidedPlace' takes the options none"):
         gym.make("lerobot_env_ur5hrc/GuidedPlace-v0", render_cameras=False, task_options={"letters": "A"})
+
+
+def test_lerobot_eval_picks_the_held_out_letter_through_the_env_config():
+    from lerobot.envs.factory import make_env as make_lerobot_env
+
+    from lerobot_env_ur5hrc.lerobot_config import UR5HRCEnvConfig
+
+    config = UR5HRCEnvConfig(task=f"{TASK}-v0", letters=HELD_OUT_LETTER, render_cameras=False)
+    assert config.gym_kwargs["task_options"] == {"letters": HELD_OUT_LETTER}
+    envs = make_lerobot_env(config, n_envs=1, use_async_envs=False)
+    vector_env = next(iter(next(iter(envs.values())).values()))
+    vector_env.reset(seed=0)
+    assert vector_env.envs[0].unwrapped.task_rules.letter == HELD_OUT_LETTER
+    vector_env.close()

@@ -1,0 +1,50 @@
+"""Table II as the paper measures it: pHRI obstacle-avoidance frames, short horizons, position error.
+
+The paper scores intent estimators on its pHRI obstacle-avoidance data at 100 Hz, split 80/20, over short
+horizons only (its baselines predict short term): e_avg and e_max of the position, in mm. Here: the
+PHRIObstacle frames in physical interaction of the report's split (80 % train, 20 % test episodes),
+horizons of one sample (10 ms) and ten (0.1 s). Every method is gated by the true mode (the HIE's X holds
+f_h there); the policy's HIE gated by its own mode head is an extra row.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .intent_data import IntentSet
+from .intent_eval import predict
+from .intent_metrics import position_errors_mm
+
+TASK = "PHRIObstacle-v0"
+MODE_PHYSICAL = 2
+HORIZONS = {"10 ms": 1, "0.1 s": 10}  # name -> 100 Hz samples
+SHORT_HORIZON = max(HORIZONS.values())  # what the baselines are trained to predict
+
+
+def physical_frames(data: IntentSet, task: str = TASK) -> IntentSet:
+    return data.subset((data.task == task) & (data.mode == MODE_PHYSICAL))
+
+
+def paper_rows(predictors: dict, train: IntentSet, test: IntentSet) -> list[dict]:
+    """One row per (method, horizon): e_avg, e_max (mm) over the test frames' valid future samples."""
+    rows = []
+    for name, predictor in predictors.items():
+        predictor.fit(train.X, train.Y[:, :SHORT_HORIZON], train.mask[:, :SHORT_HORIZON])
+        prediction = predict(predictor, test)[0]
+        for horizon, steps in HORIZONS.items():
+            errors = position_errors_mm(prediction[:, :steps], test.Y[:, :steps])
+            valid = test.mask[:, :steps] > 0
+            rows.append({"method": name, "horizon": horizon, "frames": len(test),
+                         "e_avg_mm": float(errors[valid].mean()), "e_max_mm": float(errors[valid].max())})
+    return rows
+
+
+def ratio_to_best(rows: list[dict], method: str, baselines: list[str]) -> dict[str, float]:
+    """{horizon: method's e_avg / the best baseline's}: the paper's 0.26 / 1.94 mm is 0.13."""
+    out = {}
+    for horizon in HORIZONS:
+        mine = [r["e_avg_mm"] for r in rows if r["method"] == method and r["horizon"] == horizon]
+        best = [r["e_avg_mm"] for r in rows if r["method"] in baselines and r["horizon"] == horizon]
+        if mine and best:
+            out[horizon] = mine[0] / min(best)
+    return out
