@@ -200,7 +200,7 @@ def stage_intent(runner: Runner, size: RunSize, out: Path, root: Path, split: di
     result_path = out / "intent.json"
     if result_path.is_file():
         cached = json.loads(result_path.read_text())
-        if cached.get("split") == split and "paper" in cached:  # one from an older report lacks the paper's table
+        if cached.get("split") == split and {"paper", "change"} <= set(cached):  # an older report's lacks them
             return cached
     from .baselines import ALL_BASELINES
     from .hie import HIEPredictor
@@ -219,12 +219,33 @@ def stage_intent(runner: Runner, size: RunSize, out: Path, root: Path, split: di
     scored = data.of_episodes(split["test_episodes"] + split["held_out_episodes"])
     rows = evaluate(predictors, train, scored, split["held_out_profile"])
     example = _intent_example(test, predictors, predict)
+    change = _intent_change(test, predictors, predict)
     paper = _paper_protocol(size, checkpoint, root, device, train, test)
     runner.note("intent", f"in-process: Table II on {root}, episodes of {out / 'split.json'}", time.time() - start)
     result = {"rows": rows, "train_frames": len(train), "test_frames": len(test), "held_out_frames": len(held_out),
-              "example": example, "split": split, "paper": paper}
+              "example": example, "split": split, "paper": paper, "change": change}
     result_path.write_text(json.dumps(result, indent=1) + "\n")
     return result
+
+
+def _intent_change(test, predictors: dict, predict) -> dict:
+    """{method: {"curve": error per 0.1 s since an intent change, "recovery_s"}} on the test frames."""
+    from .intent_change import error_after_change, frame_errors, recovery_time_s
+
+    out = {}
+    for name, predictor in predictors.items():
+        curve = error_after_change(frame_errors(predict(predictor, test)[0], test.Y, test.mask), test.since_change_s)
+        out[name] = {"curve": curve, "recovery_s": recovery_time_s(curve)}
+    return out
+
+
+def _change_rows(change: dict) -> list[dict]:
+    rows = []
+    for name, entry in change.items():
+        at = {r["t_s"]: r["error_mm"] for r in entry["curve"]}
+        rows.append({"method": name, "recovery_s": entry["recovery_s"],
+                     **{f"{t:.1f} s": at.get(t, float("nan")) for t in (0.0, 0.2, 0.4, 0.6, 0.8)}})
+    return rows
 
 
 def _paper_protocol(size: RunSize, checkpoint: Path, root: Path, device: str, train, test) -> dict:
@@ -331,6 +352,7 @@ def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, evaluat
         report_dir / "intent_example.png", f"test episode {ex['episode']}, dataset row {ex['row']}")
 
     plot_phri(phri["traces"], report_dir / "phri.png")
+    plots.error_after_change(intent["change"], report_dir / "intent_change.png")
     episodes = manifest["episodes"]
     per_task = {}
     for e in episodes:
@@ -428,6 +450,16 @@ head's gating" acts as the policy does.
 {_table(intent["paper"]["rows"], ["method", "horizon", "frames", "e_avg_mm", "e_max_mm"])}
 
 e_avg / best baseline's (goal <= 0.33; the paper: 0.13): {_paper_ratio(intent)}
+
+### At an intent change
+
+Mean position error over the next 0.5 s (mm) against the time since the scripted human changed intent,
+per 0.1 s; recovery_s: when the error has fallen halfway from its peak to its value 0.9 s after the change.
+The HIE reads the human's force, which leads the motion: it should recover before the kinematic baselines.
+
+{_table(_change_rows(intent["change"]), ["method", "recovery_s", "0.0 s", "0.2 s", "0.4 s", "0.6 s", "0.8 s"])}
+
+![error after an intent change](intent_change.png)
 
 "{HIE_ALONE_ROW}" is the policy's HIE architecture trained on its own, with the baselines' inputs, loop
 and {size.intent_epochs} epochs (batch 64): it separates the architecture from the joint training budget of the policy.

@@ -39,9 +39,11 @@ class IntentSet:
     profile: np.ndarray  # (N,) str, "" when unknown
     task: np.ndarray  # (N,) str, the recorded task (e.g. "PHRIObstacle-v0"), "" when unknown
     after_change: np.ndarray  # (N,) bool: within AFTER_CHANGE_S after an intent change
+    since_change_s: np.ndarray | None = None  # (N,) s since the episode's latest intent change, NaN before any
 
     def subset(self, keep: np.ndarray) -> "IntentSet":
-        return IntentSet(**{name: getattr(self, name)[keep] for name in self.__dataclass_fields__})
+        return IntentSet(**{name: None if getattr(self, name) is None else getattr(self, name)[keep]
+                            for name in self.__dataclass_fields__})
 
     def of_episodes(self, episodes) -> "IntentSet":
         return self.subset(np.isin(self.episode, np.asarray(episodes, dtype=np.int64)))
@@ -79,10 +81,12 @@ def load_intent_set(root: str | Path) -> IntentSet:
     task = np.array([facts.get(int(e), {}).get("task", "") for e in episode])
     window = int(round(AFTER_CHANGE_S * FPS))
     after_change = np.zeros(len(episode), dtype=bool)
+    since_change = np.full(len(episode), np.nan)
     for e in np.unique(episode):
         rows = episode == e
-        for change in facts.get(int(e), {}).get("intent_change_frames", []):
+        for change in sorted(facts.get(int(e), {}).get("intent_change_frames", [])):
             after_change |= rows & (frame >= change) & (frame < change + window)
+            since_change = np.where(rows & (frame >= change), (frame - change) / FPS, since_change)
     return IntentSet(
         X=intent_windows(cols["observation.human"], cols["observation.force"], cols["intent.mode"],
                          cols["observation.state"][:, EE_ROTVEC]),
@@ -94,6 +98,7 @@ def load_intent_set(root: str | Path) -> IntentSet:
         profile=profile,
         task=task,
         after_change=after_change,
+        since_change_s=since_change,
     )
 
 

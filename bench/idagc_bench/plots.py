@@ -56,6 +56,18 @@ def success_bars(success: dict[str, dict[str, float]], path: Path) -> Path:
     return _save(fig, path)
 
 
+def error_after_change(change: dict, path: Path) -> Path:
+    """change[method]["curve"]: [{t_s, error_mm}] after an intent change, one line per method."""
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    for name, entry in change.items():
+        if entry["curve"]:
+            ax.plot([r["t_s"] for r in entry["curve"]], [r["error_mm"] for r in entry["curve"]], "o-", label=name)
+    ax.set(xlabel="time since the intent change (s)", ylabel="error over the next 0.5 s (mm)",
+           title="intent estimation after a change of intent")
+    ax.legend(fontsize=7)
+    return _save(fig, path)
+
+
 def intent_around_change(true: np.ndarray, predictions: dict[str, np.ndarray], history: np.ndarray,
                          path: Path, title: str) -> Path:
     """Fig. 4d: a frame's past hand track, its true future and each method's predicted future (x-z and y-z)."""

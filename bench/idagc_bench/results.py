@@ -84,6 +84,7 @@ def build_results(size, evaluations: dict, intent: dict, phri: dict, train_seed:
         "intent": [{"method": r["method"], "slice": r["slice"], "frames": r["frames"],
                     **{k: r[k] for k in INTENT_METRICS if k in r}} for r in intent["rows"]],
         "intent_paper_protocol": intent.get("paper", {}).get("rows", []),
+        "intent_change": intent.get("change", {}),
         "phri": [{"method": r["method"], "profile": r["profile"], **{k: r[k] for k in PHRI_METRICS if k in r}}
                  for r in phri["rows"]],
     }
