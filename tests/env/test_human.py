@@ -45,7 +45,9 @@ def profile_signature(make_env, rollout, profile: str) -> dict:
     """Measured behaviour of one profile on PHRIObstacle: once with the expert, once against a robot
     that holds its start pose."""
     env = make_env("PHRIObstacle", human_profile=profile, ft_noise=False)
-    steps = rollout(env, seed=2)
+    # A layout where the conflicting human corrects itself before it notices the obstacle (in others the
+    # detour comes first and replaces the correction).
+    steps = rollout(env, seed=0)
     coupled = [obs["force"][-10:, :3] for obs, info in steps if info["mode"] == MODE_PHYSICAL]
     force = np.concatenate(coupled)  # the 100 Hz F/T trace while the human holds the handle
     spectrum = np.abs(np.fft.rfft(force - force.mean(axis=0), axis=0)) ** 2
@@ -56,7 +58,7 @@ def profile_signature(make_env, rollout, profile: str) -> dict:
         "intent_changes": sum(info["intent_changed"] for _, info in steps),
         "tremor_power": float(spectrum[band].sum() / spectrum[1:].sum()),
     }
-    obs, _ = env.reset(seed=2)
+    obs, _ = env.reset(seed=0)
     hold = np.concatenate([obs["agent_pos"][7:10], np.zeros(4)]).astype(np.float32)
     forces = [np.linalg.norm(env.step(hold)[4]["f_h"]) for _ in range(25)]
     signature["peak_force"] = float(max(forces))

@@ -6,8 +6,8 @@ wide one (the human guides the arm over it) or a high pillar (around it, on the
 robot's side, so the arm never straddles it). The human notices it at a
 profile-dependent distance, redirects the latent goal through two via points,
 then lets go; the robot must finish to B alone. B is marked in the scene (a
-magenta ball on a post): without it the robot cannot know where to stop once
-the human's hand is gone.
+magenta ball on a post, well inside the front camera's view): without it the
+robot cannot know where to stop once the human's hand is gone.
 Success: TCP within 3 cm of B after the release, and no contact with the obstacle
 (contact ends the episode).
 """
@@ -24,6 +24,17 @@ GRIPPER_HALF_LENGTH = 0.055  # gripper extent along the path (tool y)
 GRIPPER_HALF_WIDTH = 0.03  # across the path (tool x)
 CLEARANCE = 0.035
 SUCCESS_RADIUS = 0.03
+# |y| of A and B (the path runs across the table, in front of the robot base). B stays well inside the
+# front camera's view, away from its border, so that finishing to the magenta marker after the release is
+# a matter of seeing it, not of a marker cut off at the image edge. A moves out by about as much, so the
+# path keeps its length: on a shorter one the human would notice the obstacle before moving in most
+# episodes, and a conflicting human would never get to correct itself before the detour.
+START_OFFSET = (0.42, 0.48)  # inside the reachable annulus (env.REACH)
+GOAL_OFFSET = (0.15, 0.19)
+# Where the obstacle's centre lies along A->B: a little past the midpoint, leaving the human an approach
+# before it (at least its notice distance, in most episodes) and the robot a stretch of its own to B.
+OBSTACLE_AT = (0.44, 0.60)
+PILLAR_TOP = (0.27, 0.30)  # m: well above the path (the human guides around it, not over), below the forearm
 
 
 class PHRIObstacle(Task):
@@ -34,11 +45,11 @@ class PHRIObstacle(Task):
     def reset(self, sim: UR5Sim, rng: np.random.Generator, profile: HumanProfile) -> None:
         x, z = rng.uniform(0.45, 0.55), rng.uniform(0.14, 0.18)
         sign = rng.choice([-1.0, 1.0])
-        self.start = np.array([x, -sign * rng.uniform(0.30, 0.36), z])
-        self.target = np.array([x, sign * rng.uniform(0.30, 0.36), z])
+        self.start = np.array([x, -sign * rng.uniform(*START_OFFSET), z])
+        self.target = np.array([x, sign * rng.uniform(*GOAL_OFFSET), z])
         self.direction = (self.target - self.start) / np.linalg.norm(self.target - self.start)
         self.kind = str(rng.choice(["low", "high"]))
-        centre = self.start + rng.uniform(0.42, 0.58) * (self.target - self.start)
+        centre = self.start + rng.uniform(*OBSTACLE_AT) * (self.target - self.start)
         centre[0] += rng.uniform(-0.02, 0.02)
         self.obstacle_centre = centre
 
@@ -50,7 +61,10 @@ class PHRIObstacle(Task):
             lift = np.array([0.0, 0.0, top - z + 0.06])
             self.via = [entry + lift, exit_ + lift]
         else:
-            obstacle_pos = np.array([centre[0], centre[1], HIGH_HALF_SIZE[2] - rng.uniform(0.0, 0.05)])
+            # Its top stays below the forearm, which reaches over it while the TCP is at the path's +y end
+            # (the arm's links lie on the TCP's -y side, where the pillar stands then).
+            top = rng.uniform(*PILLAR_TOP)
+            obstacle_pos = np.array([centre[0], centre[1], top - HIGH_HALF_SIZE[2]])
             side = np.array([-(HIGH_HALF_SIZE[0] + GRIPPER_HALF_WIDTH + 0.06), 0.0, 0.0])
             self.via = [entry + side, exit_ + side]
 
