@@ -164,6 +164,10 @@ QUICK = RunSize(
 # (README, CPU runs 2-4): within the spread of training seeds.
 SETTLE_STEPS = 10
 
+# What the sizes that compare methods share: settled recordings, three IDAGC training seeds (the spread a
+# difference must exceed), every task, and the held-out letter as its own row.
+COMPARED = dict(settle_steps=SETTLE_STEPS, repeat_seeds=(1001, 1002), tasks=(*TASKS, WRITING), held_out_letter="K")
+
 # Three IDAGC seeds and ACT on 2 CPU cores: 2400 steps took 22-32 min with two trainings side by side, so
 # 4800 steps is about an hour each (`--resume` continues an interrupted one).
 CPU = RunSize(
@@ -186,10 +190,7 @@ CPU = RunSize(
     intent_epochs=30,
     phri_seeds_per_profile=4,
     train_threads=2,
-    settle_steps=SETTLE_STEPS,
-    repeat_seeds=(1001, 1002),
-    tasks=(*TASKS, WRITING),
-    held_out_letter="K",
+    **COMPARED,
 )
 
 FULL = RunSize(
@@ -202,10 +203,7 @@ FULL = RunSize(
     eval_episodes=50,
     video=True,
     eval_batch_size=10,
-    settle_steps=SETTLE_STEPS,
-    repeat_seeds=(1001, 1002),
-    tasks=(*TASKS, WRITING),
-    held_out_letter="K",
+    **COMPARED,
 )
 
 # Seconds-sized, for the report command's own test: proves every stage and file, measures nothing.
