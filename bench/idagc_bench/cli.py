@@ -28,7 +28,7 @@ from tqdm.auto import tqdm
 
 from . import plots
 from .intent_data import episode_profiles, read_manifest, split_episodes
-from .results import build_results, markdown_success_table, write_results
+from .results import build_results, commit, markdown_success_table, write_results
 from .runner import Runner, StageFailed
 from .sizes import (ABLATIONS, HELD_OUT_LETTER_ROW, METHODS, PAPER_ACTING_FLAGS, PAPER_ACTING_ROW, SIZES, TRAIN_SEED,
                     WRITING, RunSize,
@@ -544,6 +544,7 @@ def main(argv: list[str] | None = None) -> int:
             size = replace(size, repeat_seeds=args.repeat_seeds)
         except ValueError as err:
             parser.error(str(err))
+    commit()  # the code that runs now, named in results.json however long the run takes
     out = args.out or Path("outputs") / f"report-{size.name}"
     if args.fresh and out.exists():
         shutil.rmtree(out)

@@ -6,6 +6,7 @@ ones a run wrote, with the commit and command that produced them.
 
 from __future__ import annotations
 
+import functools
 import json
 import re
 import subprocess
@@ -22,8 +23,10 @@ PHRI_METRICS = ("theta_deg", "i_asst_n", "mu", "w_j", "w_pos_j", "success_rate",
 SEEDED_ROW = re.compile(r"^(?P<method>.*) \(seed (?P<seed>\d+)\)$")
 
 
+@functools.cache
 def commit() -> str:
-    """The commit of the code that ran, '+dirty' when the work tree had changes, 'unknown' outside git."""
+    """The commit of the code that ran, '+dirty' when the work tree had changes, 'unknown' outside git.
+    Cached: `idagc-report` asks at its start, so a commit made while it runs is not the one named."""
     try:
         here = Path(__file__).parent
         sha = subprocess.run(["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, check=True)
