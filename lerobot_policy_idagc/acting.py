@@ -28,7 +28,7 @@ FORCE_RANGE_N = 300.0
 
 def human_push(units, force: Tensor, rotvec: Tensor) -> Tensor:
     """Normalized F/T window (B, T, 6) and EE rotation vector (B, 3) -> the push in the base frame (B, 3), N."""
-    newest = (force[:, -FORCE_SAMPLES:] * units.force_std + units.force_mean).mean(dim=1, keepdim=True)
+    newest = units.wrench(force[:, -FORCE_SAMPLES:]).mean(dim=1, keepdim=True)
     return sensor_to_base(newest, rotvec)[:, 0, :3]
 
 
@@ -46,15 +46,10 @@ class Acting:
     def __init__(self, config):
         self.config = config
 
-    def mode(self, out) -> Tensor:
+    def mode(self, network, out) -> Tensor:
         """(B,) the collaboration mode acted in: the one that gated the HIE, else the mode head's, else the
-        configured default (a robot without a mode head)."""
-        if out.gating_mode is not None:
-            return out.gating_mode
-        if out.mode_logits is not None:
-            return out.mode_logits.argmax(dim=-1)
-        return torch.full((out.actions.shape[0],), self.config.extras.default_mode, dtype=torch.long,
-                          device=out.actions.device)
+        configured default (a robot without a mode head), as the network chooses its gating mode."""
+        return network.gating_mode(out.mode_logits, out.gating_mode, out.actions.shape[0], out.actions.device)
 
     def chunk(self, network, out, batch: dict[str, Tensor], mode: Tensor) -> Tensor:
         """The chunk (B, chunk, A), normalized, with its x, y, z set-points shaped in physical interaction."""

@@ -52,7 +52,7 @@ class IntentFrame:
         """Normalized F/T window (B, T, 6) in the sensor frame, EE rotation vector (B, 3) -> f_h in the base
         frame, the frame of the motion it predicts, in units of the mean force (torque) std: one scale per
         three axes, so a rotation does not change a push's size."""
-        wrench = sensor_to_base(force * self.units.force_std + self.units.force_mean, rotvec)
+        wrench = sensor_to_base(self.units.wrench(force), rotvec)
         scale = torch.cat([self.units.force_std[:3].mean().expand(3), self.units.force_std[3:].mean().expand(3)])
         return wrench / scale
 

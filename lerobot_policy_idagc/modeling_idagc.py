@@ -152,7 +152,7 @@ class IDAGCPolicy(PreTrainedPolicy):
         network = self.acting_network
         decode = self.config.acting.intent_setpoint_lookahead_s is not None
         out = network(batch, sample_z=False, decode_intent=decode)
-        mode = self.acting.mode(out)
+        mode = self.acting.mode(network, out)
         return self.acting.chunk(network, out, batch, mode), mode
 
     @torch.inference_mode()

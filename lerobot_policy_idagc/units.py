@@ -48,6 +48,10 @@ class DatasetUnits(nn.Module):
             self.register_buffer(f"{name}_mean", mean.clone())
             self.register_buffer(f"{name}_std", std.clone())
 
+    def wrench(self, force: Tensor) -> Tensor:
+        """A normalized F/T window (..., 6) in N and Nm, still in the sensor's frame."""
+        return force * self.force_std + self.force_mean
+
 
 def _window(dataset_stats: dict | None, key: str) -> tuple[Tensor, Tensor] | None:
     """A window's per-channel mean and std, the std floored: a constant channel must not divide by 0."""
