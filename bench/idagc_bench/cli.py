@@ -506,9 +506,10 @@ Per profile:
 
 
 def _paper_ratio(intent: dict) -> str:
-    from .paper_protocol import ratio_to_best
+    from .intent_eval import ratio_to_best_baseline
 
-    ratios = ratio_to_best(intent["paper"]["rows"], PAPER_HIE_ROW, PAPER_BASELINES)
+    ratios = ratio_to_best_baseline(intent["paper"]["rows"], PAPER_HIE_ROW, baselines=PAPER_BASELINES,
+                                    group_key="horizon")
     return ", ".join(f"{h} {r:.2f}" for h, r in ratios.items()) or "-"
 
 

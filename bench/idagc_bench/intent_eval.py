@@ -62,13 +62,13 @@ def predict(predictor, data: IntentSet, n_samples: int = MIN_ADE_SAMPLES):
 
 
 def ratio_to_best_baseline(rows: list[dict], method: str, metric: str = "e_avg_mm",
-                           baselines: list[str] | None = None) -> dict[str, float]:
-    """{slice: method's metric / the best baseline's} (the paper's 0.26 / 1.94 is 0.13); the baselines are
-    `baselines`, or every other method."""
+                           baselines: list[str] | None = None, group_key: str = "slice") -> dict[str, float]:
+    """{group (a slice, or the paper table's horizon): method's metric / the best baseline's} (the paper's
+    0.26 / 1.94 is 0.13); the baselines are `baselines`, or every other method."""
     out = {}
-    for group in {r["slice"] for r in rows}:
-        mine = [r[metric] for r in rows if r["slice"] == group and r["method"] == method]
-        others = [r[metric] for r in rows if r["slice"] == group and r["method"] != method
+    for group in dict.fromkeys(r[group_key] for r in rows):
+        mine = [r[metric] for r in rows if r[group_key] == group and r["method"] == method]
+        others = [r[metric] for r in rows if r[group_key] == group and r["method"] != method
                   and (baselines is None or r["method"] in baselines)]
         if mine and others:
             out[group] = mine[0] / min(others)

@@ -38,13 +38,3 @@ def paper_rows(predictors: dict, train: IntentSet, test: IntentSet) -> list[dict
                          "e_avg_mm": float(errors[valid].mean()), "e_max_mm": float(errors[valid].max())})
     return rows
 
-
-def ratio_to_best(rows: list[dict], method: str, baselines: list[str]) -> dict[str, float]:
-    """{horizon: method's e_avg / the best baseline's}: the paper's 0.26 / 1.94 mm is 0.13."""
-    out = {}
-    for horizon in HORIZONS:
-        mine = [r["e_avg_mm"] for r in rows if r["method"] == method and r["horizon"] == horizon]
-        best = [r["e_avg_mm"] for r in rows if r["method"] in baselines and r["horizon"] == horizon]
-        if mine and best:
-            out[horizon] = mine[0] / min(best)
-    return out

@@ -1,11 +1,13 @@
 """Table II as the paper measures it: short horizons on the physical frames, and the online baseline adapts."""
 
 import numpy as np
+import pytest
 
 from idagc_bench.baselines import ConstantVelocityBaseline
 from idagc_bench.baselines.online_mlp import OnlineMLPBaseline
 from idagc_bench.intent_data import IntentSet
-from idagc_bench.paper_protocol import HORIZONS, paper_rows, physical_frames, ratio_to_best
+from idagc_bench.intent_eval import ratio_to_best_baseline
+from idagc_bench.paper_protocol import HORIZONS, paper_rows, physical_frames
 
 RATE, T_OBS, T_FUT = 100.0, 20, 100
 
@@ -37,7 +39,10 @@ def test_constant_velocity_is_exact_on_straight_lines_at_both_horizons():
     rows = paper_rows({"cv": ConstantVelocityBaseline(horizon=10)}, train, test)
     assert {r["horizon"] for r in rows} == set(HORIZONS)
     assert all(r["e_avg_mm"] < 1e-3 and r["frames"] == 10 for r in rows)
-    assert ratio_to_best(rows, "cv", ["cv"]) == {h: 1.0 for h in HORIZONS}
+    rows += [{**r, "method": "twice", "e_avg_mm": 2 * r["e_avg_mm"] + 1} for r in rows]
+    assert ratio_to_best_baseline(rows, "cv", baselines=["twice"], group_key="horizon") == pytest.approx(
+        {h: next(r["e_avg_mm"] for r in rows if r["method"] == "cv" and r["horizon"] == h)
+         / next(r["e_avg_mm"] for r in rows if r["method"] == "twice" and r["horizon"] == h) for h in HORIZONS})
 
 
 def test_the_online_network_adapts_to_what_it_was_not_trained_on():
