@@ -3,7 +3,7 @@
     idagc-report --quick                    # CPU-sized, ~10 min on 2 cores
     idagc-report --size cpu --ablations     # IDAGC, ACT and the three ablations on 2 cores
     idagc-report --size full --device cuda  # the GPU-sized run, same stages
-    idagc-report --size cpu --repeat-seeds 1001  # IDAGC trained with a second seed: run-to-run spread
+    idagc-report --size cpu --repeat-seeds 1001  # every method with seeds 1000 and 1001 only
 
 Every stage is a real CLI call (`ur5hrc-record`, `lerobot-train`,
 `lerobot-eval`) or an in-process evaluation, logged in OUT/commands.json with
@@ -20,6 +20,7 @@ import json
 import shutil
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import replace
 from pathlib import Path
 
@@ -82,16 +83,14 @@ def stage_split(runner: Runner, size: RunSize, out: Path, root: Path) -> dict:
     return split
 
 
-def _trained_episodes(checkpoint: Path) -> list[int] | None:
-    config = checkpoint / "train_config.json"
-    return json.loads(config.read_text())["dataset"].get("episodes") if config.is_file() else None
-
-
-def _drop_results_of(out: Path, method: str) -> None:
-    """Remove a method's run dir and everything computed from its checkpoint, so none of it outlives a retraining."""
-    stale = [out / "train" / slug(method), out / "eval" / slug(method)]
-    if method == INTENT_METHOD:
-        stale += [out / "eval" / slug(PAPER_ACTING_ROW), out / "intent.json", out / "phri.json"]
+def _drop_results_of(out: Path, method: str, seed: int) -> None:
+    """Remove a run's dir and everything computed from its checkpoint, so none of it outlives a retraining."""
+    rows = [method, *((PAPER_ACTING_ROW, HELD_OUT_LETTER_ROW) if method == INTENT_METHOD else ())]
+    stale = [out / "train" / slug(seed_row(method, seed)), *(out / "eval" / slug(seed_row(r, seed)) for r in rows)]
+    if method == INTENT_METHOD and seed == TRAIN_SEED:  # the curve, Table II and Fig. 5 read this checkpoint
+        stale += [*(out / "eval").glob(f"{slug(INTENT_METHOD)}_at_step_*"), out / "intent.json", out / "phri.json"]
+    if seed == TRAIN_SEED:  # the writing comparison reads every method's run of this seed
+        stale.append(out / "writing.json")
     for path in stale:
         if path.is_dir():
             shutil.rmtree(path)
@@ -99,27 +98,55 @@ def _drop_results_of(out: Path, method: str) -> None:
             path.unlink()
 
 
+def _saved_step(checkpoint: Path, config: dict) -> int:
+    """The optimizer step a checkpoint was saved at (lerobot-train's training_state), else its run's length."""
+    state = checkpoint.parent / "training_state" / "training_step.json"
+    return json.loads(state.read_text())["step"] if state.is_file() else config.get("steps", 0)
+
+
+def _keep_curve_checkpoints(run_dir: Path, size: RunSize) -> None:
+    """Delete the checkpoints saved only so that an interrupted run resumes near where it stopped."""
+    curve_steps = {size.train_steps * k // size.curve_checkpoints for k in range(1, size.curve_checkpoints + 1)}
+    for step_dir in (run_dir / "checkpoints").glob("[0-9]*"):
+        if int(step_dir.name) not in curve_steps:
+            shutil.rmtree(step_dir)
+
+
 def stage_train(runner: Runner, size: RunSize, out: Path, root: Path, method: str, device: str,
-                train_episodes: list[int], seed: int = TRAIN_SEED) -> Path:
-    """A checkpoint trained on exactly `train_episodes`: one from an earlier run is kept only if it was."""
+                train_episodes: list[int], seed: int = TRAIN_SEED, threads: int | None = None) -> Path:
+    """A checkpoint of `size.train_steps` trained on exactly `train_episodes`.
+
+    One from an earlier run is kept only if it was trained so; one that stopped early (a killed report, the
+    end of a session) is continued from its last checkpoint with `lerobot-train --resume`.
+    """
     row = seed_row(method, seed)
     run_dir = out / "train" / slug(row)
     checkpoint = run_dir / "checkpoints" / "last" / "pretrained_model"
+    threads = threads or size.train_threads
     if (checkpoint / "model.safetensors").is_file():
-        trained_on = _trained_episodes(checkpoint)
-        if trained_on == train_episodes:
+        config = json.loads((checkpoint / "train_config.json").read_text())
+        trained_on = config["dataset"].get("episodes")
+        if trained_on == train_episodes and config.get("steps", size.train_steps) == size.train_steps:
+            step = _saved_step(checkpoint, config)
+            if step < size.train_steps:
+                runner.run(f"resume_{slug(row)}_from_{step}", [
+                    "lerobot-train", f"--config_path={checkpoint / 'train_config.json'}", "--resume=true",
+                ], threads=threads if device == "cpu" else None, log=f"train_{slug(row)}", append=True)
+                _keep_curve_checkpoints(run_dir, size)
             return checkpoint
-        runner.note(f"drop_{slug(row)}", f"retrain {row}: its checkpoint trained on episodes "
-                                         f"{trained_on or 'all'}, not split.json's train episodes", 0.0)
-    _drop_results_of(out, row)  # also an unfinished run's dir: lerobot-train wants a new one
+        runner.note(f"drop_{slug(row)}", f"retrain {row}: its checkpoint trained on episodes {trained_on or 'all'} "
+                                         f"for {config.get('steps')} steps, not split.json's train episodes for "
+                                         f"{size.train_steps}", 0.0)
+    _drop_results_of(out, method, seed)  # also a run that saved no checkpoint: lerobot-train wants a new dir
     runner.run(f"train_{slug(row)}", [
         "lerobot-train", *size.train_flags(method), f"--dataset.repo_id={REPO_ID}", f"--dataset.root={root}",
         f"--dataset.episodes=[{','.join(map(str, train_episodes))}]",
         "--dataset.use_imagenet_stats=false", f"--output_dir={run_dir}", f"--steps={size.train_steps}",
         f"--batch_size={size.batch_size}", "--num_workers=0" if device == "cpu" else "--num_workers=4",
-        f"--save_freq={size.train_steps // size.curve_checkpoints}", f"--log_freq={max(1, size.train_steps // 30)}",
+        f"--save_freq={size.save_every}", f"--log_freq={max(1, size.train_steps // 30)}",
         "--policy.push_to_hub=false", f"--policy.device={device}", "--wandb.enable=false", f"--seed={seed}",
-    ], threads=size.train_threads if device == "cpu" else None)
+    ], threads=threads if device == "cpu" else None)
+    _keep_curve_checkpoints(run_dir, size)
     return checkpoint
 
 
@@ -156,24 +183,47 @@ def stage_eval(runner: Runner, size: RunSize, out: Path, checkpoint: Path, metho
     return results
 
 
+def _train_and_evaluate(runner: Runner, size: RunSize, out: Path, root: Path, split: dict, method: str, seed: int,
+                        device: str, threads: int | None) -> tuple[Path, dict]:
+    """One training run and its rows: {row: stage_eval's results}; IDAGC's also acts as the paper does and
+    writes the held-out letter."""
+    checkpoint = stage_train(runner, size, out, root, method, device, split["train_episodes"], seed, threads)
+    rows = {seed_row(method, seed): stage_eval(runner, size, out, checkpoint, seed_row(method, seed), device)}
+    if method == INTENT_METHOD and size.eval_paper_acting:
+        row = seed_row(PAPER_ACTING_ROW, seed)
+        rows[row] = stage_eval(runner, size, out, checkpoint, row, device, PAPER_ACTING_FLAGS)
+    if method == INTENT_METHOD and size.held_out_letter and WRITING in size.tasks:
+        row = seed_row(HELD_OUT_LETTER_ROW, seed)
+        rows[row] = stage_eval(runner, size, out, checkpoint, row, device, tasks=(WRITING,),
+                               env_flags=(f"--env.letters={size.held_out_letter}",))
+    return checkpoint, rows
+
+
 def stage_methods(runner: Runner, size: RunSize, out: Path, root: Path, split: dict,
                   device: str) -> tuple[dict, dict]:
-    """Train and evaluate every method of the run: ({method: checkpoint}, {method: stage_eval's results})."""
+    """Train and evaluate every method with every training seed: ({row: checkpoint}, {row: results}).
+
+    On CPU, `size.parallel_runs` runs go side by side, one thread each: two single-threaded trainings on 2
+    cores finish sooner than the same two one after the other on two threads.
+    """
+    runs = [(method, seed) for method in size.methods for seed in size.train_seeds]
+    parallel = size.parallel_runs if device == "cpu" else 1
+    threads = 1 if parallel > 1 else None
     checkpoints, evaluations = {}, {}
-    for method in tqdm(size.methods, desc="methods", unit="method", leave=False):
-        checkpoints[method] = stage_train(runner, size, out, root, method, device, split["train_episodes"])
-        evaluations[method] = stage_eval(runner, size, out, checkpoints[method], method, device)
-        if method == INTENT_METHOD and size.eval_paper_acting:
-            evaluations[PAPER_ACTING_ROW] = stage_eval(runner, size, out, checkpoints[method], PAPER_ACTING_ROW,
-                                                       device, PAPER_ACTING_FLAGS)
-        if method == INTENT_METHOD and size.held_out_letter and WRITING in size.tasks:
-            evaluations[HELD_OUT_LETTER_ROW] = stage_eval(
-                runner, size, out, checkpoints[method], HELD_OUT_LETTER_ROW, device, tasks=(WRITING,),
-                env_flags=(f"--env.letters={size.held_out_letter}",))
-    for seed in size.repeat_seeds:
-        row = seed_row(INTENT_METHOD, seed)
-        checkpoints[row] = stage_train(runner, size, out, root, INTENT_METHOD, device, split["train_episodes"], seed)
-        evaluations[row] = stage_eval(runner, size, out, checkpoints[row], row, device)
+    with ThreadPoolExecutor(max_workers=parallel) as pool, \
+            tqdm(total=len(runs), desc="train + eval", unit="run", leave=False) as bar:
+        futures = [pool.submit(_train_and_evaluate, runner, size, out, root, split, method, seed, device, threads)
+                   for method, seed in runs]
+        try:
+            for future in as_completed(futures):
+                future.result()
+                bar.update()
+        except BaseException:
+            pool.shutdown(wait=True, cancel_futures=True)  # the runs under way end; none starts after a failure
+            raise
+    for (method, seed), future in zip(runs, futures):
+        checkpoints[seed_row(method, seed)], rows = future.result()
+        evaluations.update(rows)
     return checkpoints, evaluations
 
 
@@ -523,8 +573,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--ablations", action="store_true",
                         help="also train and evaluate BAKU and IDAGC without HIE, force or FiLM (--size full always does)")
     parser.add_argument("--repeat-seeds", type=_seed_list, default=None, metavar="N,N",
-                        help=f"also train IDAGC with these lerobot-train seeds (the first run's is {TRAIN_SEED}), "
-                             "each its own row, and report the spread over seeds")
+                        help=f"also train every method with these lerobot-train seeds (the first run's is "
+                             f"{TRAIN_SEED}), each its own row, and report the spread over seeds")
     parser.add_argument("--fresh", action="store_true", help="delete the work directory first")
     return parser
 

@@ -95,13 +95,16 @@ class RunSize:
     eval_seed: int = 100_000  # evaluation seeds never overlap the recorded ones
     # Human profile whose episodes no policy or baseline trains on: Table II's generalisation slice.
     held_out_profile: str | None = "hesitant"
-    # More lerobot-train seeds of IDAGC, each its own row ("IDAGC (seed N)") on the same data: the run-to-run
-    # spread that the comparisons of Table I must exceed to mean anything.
+    # More lerobot-train seeds of every method, each its own row ("IDAGC (seed N)") on the same data: the
+    # run-to-run spread that the comparisons of Table I must exceed to mean anything.
     repeat_seeds: tuple[int, ...] = ()
-    # IDAGC's intermediate checkpoints evaluated for the training curve (lerobot-train --save_freq is
-    # train_steps / curve_checkpoints), with this many episodes per task each.
+    # IDAGC's intermediate checkpoints evaluated for the training curve, with this many episodes per task each.
     curve_checkpoints: int = 3
     curve_episodes: int = 10
+    # lerobot-train --save_freq (None: train_steps / curve_checkpoints): an interrupted run resumes from its
+    # last checkpoint; those off the curve are deleted when the run ends.
+    checkpoint_every: int | None = None
+    parallel_runs: int = 1  # training runs side by side on CPU, one thread each
 
     def __post_init__(self):
         if TRAIN_SEED in self.repeat_seeds or len(set(self.repeat_seeds)) != len(self.repeat_seeds):
@@ -114,9 +117,20 @@ class RunSize:
         if self.train_steps % self.curve_checkpoints:
             raise ValueError(f"size {self.name!r}: curve_checkpoints {self.curve_checkpoints} must divide "
                              f"train_steps {self.train_steps}")
+        if (self.train_steps // self.curve_checkpoints) % self.save_every:
+            raise ValueError(f"size {self.name!r}: checkpoint_every {self.checkpoint_every} must divide the curve's "
+                             f"interval {self.train_steps // self.curve_checkpoints}")
         if self.eval_episodes % self.eval_batch_size:
             raise ValueError(f"size {self.name!r}: eval_batch_size {self.eval_batch_size} must divide "
                              f"eval_episodes {self.eval_episodes} (lerobot-eval drops the remainder)")
+
+    @property
+    def save_every(self) -> int:
+        return self.checkpoint_every or self.train_steps // self.curve_checkpoints
+
+    @property
+    def train_seeds(self) -> tuple[int, ...]:
+        return (TRAIN_SEED, *self.repeat_seeds)
 
     @property
     def recorded_tasks(self) -> tuple[str, ...]:
@@ -135,7 +149,9 @@ class RunSize:
 QUICK = RunSize(
     name="quick",
     methods=("IDAGC",),  # the whole story within README's 15-minute budget; comparisons from --size cpu up
-    episodes_per_task=12,
+    # Recording is cheap (about an episode a second), data is not: 30 episodes per task instead of 12 took
+    # success from 0 / 30 / 0 to 20 / 50 / 60 % at the same 1500 steps (one seed, 10 episodes per task).
+    episodes_per_task=40,
     image_size=64,
     train_steps=1500,
     batch_size=16,
@@ -151,6 +167,7 @@ QUICK = RunSize(
         ),
     },
     intent_epochs=15,
+    train_threads=2,  # the one training of the run: 2 threads update the model faster than 1
     curve_checkpoints=1,  # within the 15-minute budget: the last checkpoint only
     eval_paper_acting=False,
     phri_seeds_per_profile=1,
@@ -168,11 +185,11 @@ SETTLE_STEPS = 10
 # difference must exceed), every task, and the held-out letter as its own row.
 COMPARED = dict(settle_steps=SETTLE_STEPS, repeat_seeds=(1001, 1002), tasks=(*TASKS, WRITING), held_out_letter="K")
 
-# Three IDAGC seeds and ACT on 2 CPU cores: 2400 steps took 22-32 min with two trainings side by side, so
-# 4800 steps is about an hour each (`--resume` continues an interrupted one).
+# IDAGC, ACT and BAKU with three seeds each on 2 CPU cores: 2400 steps took 36-39 min with two trainings side
+# by side, so 4800 steps is about an hour each; an interrupted report resumes each run from its last checkpoint.
 CPU = RunSize(
     name="cpu",
-    methods=("IDAGC", "ACT"),
+    methods=("IDAGC", "ACT", "BAKU"),
     episodes_per_task=40,
     image_size=64,
     train_steps=4800,
@@ -189,7 +206,8 @@ CPU = RunSize(
     },
     intent_epochs=30,
     phri_seeds_per_profile=4,
-    train_threads=2,
+    parallel_runs=2,
+    checkpoint_every=400,
     **COMPARED,
 )
 
@@ -226,6 +244,8 @@ SMOKE = RunSize(
     intent_epochs=1,
     curve_checkpoints=2,
     curve_episodes=2,
+    checkpoint_every=1,  # every step saved, those off the curve deleted at the end
+    parallel_runs=2,  # the two seeds train side by side, as at the CPU size
     tasks=(*TASKS, WRITING),
     held_out_letter="K",
     eval_episode_length=5,

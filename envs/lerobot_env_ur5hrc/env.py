@@ -19,7 +19,7 @@ from gymnasium import spaces
 from .ft_sensor import FORCE_RANGE, TORQUE_RANGE
 from .human import get_profile
 from .rendering import CameraRenderer
-from .sim import TICKS_PER_STEP, UR5Sim
+from .sim import CONTROL_DT, TICKS_PER_STEP, UR5Sim
 from .tasks import make_task
 
 CAMERAS = ("front", "wrist")
@@ -113,6 +113,14 @@ class UR5HRCEnv(gym.Env):
         self._stages_reached = max(self._stages_reached, now)
         info = self._info(intent_changed, success)
         return self._observation(), self._stages_reached / len(stages), terminated, False, info
+
+    def human_plan(self, horizon: int) -> np.ndarray:
+        """(horizon, 3) of the scripted human's plan for the next 10 ms steps as of now (privileged, sim only):
+        what it intends for its hand (the handle when coupled), tremor included; redirects it has not yet
+        made are not in it. The recorder stores it so that an oracle bounds what intent prediction can reach."""
+        human, now = self._task.human, self.sim.data.time
+        # A history sample holds the hand of the tick before it: the k-th future sample is intended(now + (k-1) dt).
+        return np.array([human.intended(now + k * CONTROL_DT)[0] for k in range(horizon)], np.float32)
 
     def render(self) -> np.ndarray:
         if self.render_cameras and self._last_front is not None:

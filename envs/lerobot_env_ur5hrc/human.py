@@ -142,6 +142,17 @@ class ScriptedHuman:
                 return segment.sample(t)
         return self._segments[0].sample(t)
 
+    def intended(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """Where the hand means to be at `t` under the current plan: p*, v* plus the profile's tremor."""
+        p, v = self.latent(t)
+        prof = self.profile
+        if prof.tremor_amplitude > 0:
+            w = 2 * np.pi * prof.tremor_frequency
+            phase = w * t + self._tremor_phase
+            p = p + prof.tremor_amplitude * np.sin(phase) * self._tremor_dir
+            v = v + prof.tremor_amplitude * w * np.cos(phase) * self._tremor_dir
+        return p, v
+
     # ---- coupling (called by the simulator at 100 Hz) ----
     def grab(self, t: float, handle_pos: np.ndarray) -> None:
         """Take hold of the EE handle: the plan restarts from the handle, the hand closes in."""
@@ -160,13 +171,8 @@ class ScriptedHuman:
     def tick(self, t: float, dt: float, handle_pos: np.ndarray, handle_vel: np.ndarray) -> np.ndarray:
         """Advance one controller tick; returns f_h (zero when not coupled)."""
         self.time = t
-        p, v = self.latent(t)
+        p, v = self.intended(t)
         prof = self.profile
-        if prof.tremor_amplitude > 0:
-            w = 2 * np.pi * prof.tremor_frequency
-            phase = w * t + self._tremor_phase
-            p = p + prof.tremor_amplitude * np.sin(phase) * self._tremor_dir
-            v = v + prof.tremor_amplitude * w * np.cos(phase) * self._tremor_dir
         if not self.coupled:
             self.hand_pos, self.hand_vel = p, v
             return self.force

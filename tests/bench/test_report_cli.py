@@ -28,7 +28,7 @@ def smoke_report(tmp_path_factory):
     work = tmp_path_factory.mktemp("report")
     result = subprocess.run(
         [str(BIN / "idagc-report"), "--size", "smoke", "--out", str(work / "out"), "--report-dir", str(work / "report"),
-         *REPEAT_SEEDS], capture_output=True, text=True, timeout=600,
+         *REPEAT_SEEDS], capture_output=True, text=True, timeout=1200,
     )
     assert result.returncode == 0, result.stderr[-4000:]
     return work
@@ -106,10 +106,11 @@ def test_every_number_traces_to_a_logged_command(smoke_report):
     stages = {c["stage"] for c in commands}
     assert {"record", "split", "train_idagc", "intent", "phri"} <= stages
     assert {f"eval_idagc_{t}" for t in ("PHRIObstacle-v0", "RemoteHandover-v0", "GuidedPlace-v0", "WritingAssist-v0")} <= stages
-    (letter,) = [c["command"] for c in commands if c["stage"].startswith("eval_idagc_held_out_letter")]
-    assert "--env.letters=K" in letter and "--env.task=WritingAssist-v0" in letter
+    letter = [c["command"] for c in commands if c["stage"].startswith("eval_idagc_held_out_letter")]
+    assert len(letter) == 2  # per training seed
+    assert all("--env.letters=K" in c and "--env.task=WritingAssist-v0" in c for c in letter)
     paper = [c["command"] for c in commands if c["stage"].startswith("eval_idagc_paper_acting_")]
-    assert len(paper) == 4 and all("--policy.acting.newest_chunk_in_physical=false" in c for c in paper)
+    assert len(paper) == 8 and all("--policy.acting.newest_chunk_in_physical=false" in c for c in paper)
     train = {c["stage"]: c["command"] for c in commands if c["stage"].startswith("train_")}
     assert "--seed=1000" in train["train_idagc"] and "--seed=1001" in train["train_idagc_seed_1001"]
     assert str(out / "train" / "idagc_seed_1001") in train["train_idagc_seed_1001"]
@@ -169,3 +170,42 @@ def test_bad_repeat_seeds_are_refused_before_any_stage_runs(tmp_path, capsys, se
         cli.main(["--size", "smoke", "--out", str(tmp_path / "out"), "--repeat-seeds", seeds])
     assert exit_info.value.code == 2 and message in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
+
+
+def test_runs_side_by_side_keep_only_the_curve_checkpoints(smoke_report):
+    commands = json.loads((smoke_report / "out" / "commands.json").read_text())
+    train = {c["stage"]: c for c in commands if c["stage"].startswith("train_")}
+    assert all("--save_freq=1" in c["command"] and "OMP_NUM_THREADS=1 " in c["command"] for c in train.values())
+    for run in ("idagc", "idagc_seed_1001"):
+        kept = sorted(p.name for p in (smoke_report / "out" / "train" / run / "checkpoints").iterdir())
+        assert kept == ["000002", "000004", "last"]
+
+
+def test_an_interrupted_training_resumes_from_its_last_checkpoint(smoke_report, tmp_path):
+    """A report stopped mid-training (a killed session) continues the run with `lerobot-train --resume`."""
+    import os
+    import shutil
+
+    from idagc_bench import cli, sizes
+    from idagc_bench.runner import Runner
+
+    out = tmp_path / "out"
+    shutil.copytree(smoke_report / "out" / "data", out / "data")
+    run_dir = out / "train" / "idagc_seed_1001"
+    shutil.copytree(smoke_report / "out" / "train" / "idagc_seed_1001", run_dir, symlinks=True)
+    shutil.rmtree(run_dir / "checkpoints" / "000004")  # as if killed after the step-2 checkpoint
+    (run_dir / "checkpoints" / "last").unlink()
+    (run_dir / "checkpoints" / "last").symlink_to("000002")
+    split = json.loads((smoke_report / "out" / "split.json").read_text())
+    config_path = run_dir / "checkpoints" / "000002" / "pretrained_model" / "train_config.json"
+    config = json.loads(config_path.read_text())  # the copy trains into its own dirs
+    config["output_dir"], config["dataset"]["root"] = str(run_dir), str(out / "data")
+    config_path.write_text(json.dumps(config))
+
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    checkpoint = cli.stage_train(Runner(out), sizes.SMOKE, out, out / "data", "IDAGC", "cpu",
+                                 split["train_episodes"], seed=1001)
+    state = json.loads((checkpoint.parent / "training_state" / "training_step.json").read_text())
+    assert state["step"] == 4 and (checkpoint / "model.safetensors").is_file()
+    (entry,) = json.loads((out / "commands.json").read_text())
+    assert entry["stage"] == "resume_idagc_seed_1001_from_2" and "--resume=true" in entry["command"]

@@ -23,7 +23,7 @@ class RecordingRunner(Runner):
         super().__init__(out)
         self.calls = []
 
-    def run(self, name, args, threads=None):
+    def run(self, name, args, threads=None, log=None, append=False):
         self.calls.append((name, args))
 
 
@@ -118,11 +118,14 @@ def test_train_command_carries_the_train_episodes_of_split_json(split_of_recordi
     assert parsed.episodes == train_episodes  # what lerobot-train will read
 
 
-def _fake_checkpoint(out, episodes):
+def _fake_checkpoint(out, episodes, step=SMOKE.train_steps):
     checkpoint = out / "train" / "idagc" / "checkpoints" / "last" / "pretrained_model"
     checkpoint.mkdir(parents=True)
     (checkpoint / "model.safetensors").write_bytes(b"")
-    (checkpoint / "train_config.json").write_text(json.dumps({"dataset": {"episodes": episodes}}))
+    (checkpoint / "train_config.json").write_text(json.dumps({"dataset": {"episodes": episodes},
+                                                              "steps": SMOKE.train_steps}))
+    (checkpoint.parent / "training_state").mkdir()
+    (checkpoint.parent / "training_state" / "training_step.json").write_text(json.dumps({"step": step}))
     (out / "eval" / "idagc").mkdir(parents=True)
     for name in ("intent.json", "phri.json"):
         (out / name).write_text("{}")
@@ -143,3 +146,12 @@ def test_a_checkpoint_trained_on_the_train_episodes_is_kept(tmp_path):
     runner = RecordingRunner(tmp_path)
     checkpoint = stage_train(runner, SMOKE, tmp_path, tmp_path / "data", "IDAGC", "cpu", [0, 2, 3])
     assert runner.calls == [] and (checkpoint / "model.safetensors").is_file() and (tmp_path / "intent.json").is_file()
+
+
+def test_a_run_that_stopped_early_is_resumed_not_retrained(tmp_path):
+    _fake_checkpoint(tmp_path, [0, 2, 3], step=SMOKE.train_steps // 2)
+    runner = RecordingRunner(tmp_path)
+    stage_train(runner, SMOKE, tmp_path, tmp_path / "data", "IDAGC", "cpu", [0, 2, 3])
+    ((name, args),) = runner.calls
+    assert name == f"resume_idagc_from_{SMOKE.train_steps // 2}" and "--resume=true" in args
+    assert (tmp_path / "intent.json").is_file()  # nothing computed from it is dropped: it is continued

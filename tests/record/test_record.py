@@ -85,6 +85,18 @@ def test_future_label_equals_the_later_windows(dataset, manifest):
                 assert mask[t, k - 1] == (later < num_frames)
 
 
+def test_human_plan_is_where_the_remote_hand_goes_next(dataset):
+    """Off the handle the hand follows its plan exactly, so until the task plans again (the next frame) the
+    privileged plan equals the recorded future; coupled, the handle only lags it."""
+    checked = 0
+    for episode in episode_columns(dataset, "privileged.human_plan", "intent.future", "intent.mode"):
+        remote = (episode["intent.mode"].reshape(-1) == 1)[:-1]  # frames with a next frame
+        plan, future = episode["privileged.human_plan"][:-1][remote], episode["intent.future"][:-1][remote]
+        np.testing.assert_allclose(plan[:, :STRIDE], future[:, :STRIDE, :3], atol=1e-6)
+        checked += len(plan)
+    assert checked > 0
+
+
 def test_mode_and_actions_match_a_replay_in_the_env(dataset, manifest):
     simulators = SimulatorPool(image_size=manifest.image_size)
     recorded = episode_columns(dataset, "intent.mode", "action")

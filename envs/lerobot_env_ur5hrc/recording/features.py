@@ -24,6 +24,9 @@ FUTURE_KEY = "intent.future"
 FUTURE_MASK_KEY = "intent.future_mask"
 MODE_KEY = "intent.mode"
 LABEL_KEYS = (FUTURE_KEY, FUTURE_MASK_KEY, MODE_KEY)
+# The scripted human's own plan (env.human_plan): neither a policy input nor a training label; the bench's
+# oracle reads it to bound what any intent predictor could reach in this simulator.
+PLAN_KEY = "privileged.human_plan"
 
 MODE_NAMES = {MODE_AUTONOMOUS: "autonomous", MODE_REMOTE: "remote cooperation", MODE_PHYSICAL: "physical interaction"}
 
@@ -104,4 +107,12 @@ def dataset_features(t_obs: int, image_size: int, use_videos: bool, t_fut: int =
     )
     features["action"] = {"dtype": "float32", "shape": (len(ACTION_NAMES),), "names": ACTION_NAMES}
     features.update(label_features(t_fut))
+    features[PLAN_KEY] = {
+        "dtype": "float32",
+        "shape": (t_fut, 3),
+        "names": {"axes": ["time", "channel"], "channel": ["x", "y", "z"]},
+        "info": {"rate_hz": SENSOR_RATE_HZ, "window": "future", "length": t_fut, "frame": "robot base", "units": "m",
+                 "content": "privileged: the scripted human's intended hand (or handle) position under its plan "
+                            "as of the frame; redirects it has not yet made are not in it"},
+    }
     return features

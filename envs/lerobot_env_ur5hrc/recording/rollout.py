@@ -10,7 +10,7 @@ import gymnasium as gym
 import numpy as np
 
 from ..tasks.base import MODE_PHYSICAL
-from .features import CAMERA_KEYS, MODE_KEY, MODE_NAMES
+from .features import CAMERA_KEYS, FUTURE_LENGTH, MODE_KEY, MODE_NAMES, PLAN_KEY
 
 
 @dataclass
@@ -77,6 +77,7 @@ def run_episode(env: gym.Env, expert, seed: int, action_noise: float = 0.0, sett
         action = np.asarray(expert(observation), dtype=np.float32)
         frame = dataset_frame(observation, info, action)
         frame["task"] = task_instruction(env)  # the instruction in force now: a task may change it (WritingAssist)
+        frame[PLAN_KEY] = env.unwrapped.human_plan(FUTURE_LENGTH)
         episode.frames.append(frame)
         executed = action.copy()
         if action_noise > 0 and collaboration_mode(info) == MODE_PHYSICAL:
