@@ -28,8 +28,9 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from . import plots
+from .baselines.oracle import ORACLE_NAME as ORACLE_ROW
 from .intent_data import episode_profiles, read_manifest, split_episodes
-from .results import build_results, commit, markdown_success_table, write_results
+from .results import SEEDED_ROW, build_results, commit, markdown_success_table, write_results
 from .runner import Runner, StageFailed
 from .sizes import (ABLATIONS, HELD_OUT_LETTER_ROW, METHODS, PAPER_ACTING_FLAGS, PAPER_ACTING_ROW, SIZES, TRAIN_SEED,
                     WRITING, RunSize,
@@ -40,6 +41,7 @@ REPO_ID = "local/ur5hrc_report"
 TEST_FRACTION, SPLIT_SEED = 0.2, 0
 INTENT_METHOD = "IDAGC"  # the method whose checkpoint the intent and pHRI stages read
 INTENT_ROW, HIE_ALONE_ROW = "IDAGC (HIE)", "HIE alone (baselines' training)"
+HEADROOM_GOAL = {"slice": "after intent change", "ratio": 0.7, "headroom_closed": 0.5}  # issue 23, item 2
 PAPER_HIE_ROW = "IDAGC (HIE), true mode"
 PAPER_BASELINES = ["two-layer online (Cremer et al.)", "Bayesian MLP (Ma et al.)", "LSTM (Franceschi et al.)",
                    "constant velocity"]
@@ -250,9 +252,10 @@ def stage_intent(runner: Runner, size: RunSize, out: Path, root: Path, split: di
     result_path = out / "intent.json"
     if result_path.is_file():
         cached = json.loads(result_path.read_text())
-        if cached.get("split") == split and {"paper", "change"} <= set(cached):  # an older report's lacks them
+        if cached.get("split") == split and {"paper", "change", "oracle"} <= set(cached):  # an older one lacks them
             return cached
     from .baselines import ALL_BASELINES
+    from .baselines.oracle import PlanOracle, skip_reason
     from .hie import HIEPredictor
     from .hie_alone import HIEAlone
     from .intent_data import load_intent_set
@@ -266,6 +269,9 @@ def stage_intent(runner: Runner, size: RunSize, out: Path, root: Path, split: di
                   HIE_ALONE_ROW: HIEAlone(epochs=size.intent_epochs, batch_size=64)}
     for name, cls in ALL_BASELINES.items():
         predictors[name] = cls() if name == "constant_velocity" else cls(epochs=size.intent_epochs)
+    skipped = skip_reason(data)  # a dataset recorded before the plan column: no bound, said in the report
+    if not skipped:
+        predictors[ORACLE_ROW] = PlanOracle()
     scored = data.of_episodes(split["test_episodes"] + split["held_out_episodes"])
     rows = evaluate(predictors, train, scored, split["held_out_profile"])
     example = _intent_example(test, predictors, predict)
@@ -273,7 +279,9 @@ def stage_intent(runner: Runner, size: RunSize, out: Path, root: Path, split: di
     paper = _paper_protocol(size, checkpoint, root, device, train, test)
     runner.note("intent", f"in-process: Table II on {root}, episodes of {out / 'split.json'}", time.time() - start)
     result = {"rows": rows, "train_frames": len(train), "test_frames": len(test), "held_out_frames": len(held_out),
-              "example": example, "split": split, "paper": paper, "change": change}
+              "example": example, "split": split, "paper": paper, "change": change,
+              "oracle": {"method": ORACLE_ROW, "skipped": skipped,
+                         "kept": None if skipped else predictors[ORACLE_ROW].describe()}}
     result_path.write_text(json.dumps(result, indent=1) + "\n")
     return result
 
@@ -289,11 +297,18 @@ def _intent_change(test, predictors: dict, predict) -> dict:
     return out
 
 
+KINEMATIC_ROW = "constant_velocity"  # the one predictor that never reads the force (the learned ones get X's f_h)
+
+
 def _change_rows(change: dict) -> list[dict]:
+    """Per method: its recovery, how many ms before constant velocity's (at the frames' 100 ms resolution),
+    and its error curve."""
+    kinematic = change.get(KINEMATIC_ROW, {}).get("recovery_s", float("nan"))
     rows = []
     for name, entry in change.items():
         at = {r["t_s"]: r["error_mm"] for r in entry["curve"]}
         rows.append({"method": name, "recovery_s": entry["recovery_s"],
+                     "lead_ms": round(1000 * (kinematic - entry["recovery_s"]), 1),
                      **{f"{t:.1f} s": at.get(t, float("nan")) for t in (0.0, 0.2, 0.4, 0.6, 0.8)}})
     return rows
 
@@ -338,6 +353,66 @@ def stage_phri(runner: Runner, size: RunSize, out: Path, checkpoint: Path, devic
     return json.loads(result_path.read_text())
 
 
+def stage_writing(runner: Runner, size: RunSize, out: Path, checkpoints: dict, device: str) -> dict:
+    """Figs. 7-8: every method's TRAIN_SEED checkpoint, the pHRI controllers and the expert in closed loop on
+    WritingAssist, held-out seeds per profile; IDAGC also on the held-out letter. {"skipped": why} without the task."""
+    if WRITING not in size.tasks:
+        return {"skipped": f"{WRITING} is not among the tasks of the {size.name} size ({', '.join(size.tasks)})."}
+    policies = {row: str(path) for row, path in checkpoints.items() if not SEEDED_ROW.match(row)}
+    seeds = list(range(size.eval_seed, size.eval_seed + size.phri_seeds_per_profile))
+    wanted = {"checkpoints": policies, "seeds": seeds, "profiles": list(size.phri_profiles),
+              "held_out_letter": size.held_out_letter, "max_steps": size.eval_episode_length}
+    result_path = out / "writing.json"
+    if result_path.is_file():
+        cached = json.loads(result_path.read_text())
+        if {k: cached.get(k) for k in wanted} == wanted:  # else e.g. --ablations added methods
+            return cached
+    from .writing_eval import run_writing_comparison
+
+    start = time.time()
+    result = run_writing_comparison(policies, seeds, size.phri_profiles, device, max_steps=size.eval_episode_length,
+                                    held_out_letter=size.held_out_letter, held_out_methods=(INTENT_METHOD,))
+    runner.note("writing", f"in-process: run_writing_comparison({', '.join(policies)}, seeds "
+                           f"{seeds[0]}..{seeds[-1]}, profiles {', '.join(size.phri_profiles)})", time.time() - start)
+    result_path.write_text(json.dumps(result) + "\n")
+    return result
+
+
+def _writing_section(writing: dict) -> str:
+    """The report's Figs. 7-8 subsection, or why it was skipped."""
+    if "skipped" in writing:
+        return f"Skipped: {writing['skipped']}"
+    from .phri_eval import DEFINITIONS, PHASE_WINDOW, markdown_table
+    from .writing_eval import CONTROLLER_NOTE, LATENCY_NOTE, SCORES_NOTE, TABLE_COLUMNS
+
+    seeds, letter = writing["seeds"], writing["held_out_letter"]
+    idagc = next((r for r in writing["rows"] if r["method"] == INTENT_METHOD and r["profile"] == "all"), None)
+    if idagc is None:
+        measured = ""
+    elif idagc["theta_deg"] is None:  # theta defined means the human pushed, so I_ASST and mu are too
+        measured = " This run's IDAGC never reached the writing phase."
+    else:
+        measured = (f" This run's IDAGC: theta {idagc['theta_deg']:.1f} deg, I_ASST {idagc['i_asst_n']:.2f} N, "
+                    f"mu {100 * idagc['mu']:.1f} %.")
+    return f"""Closed loop on WritingAssist-v0, seeds {seeds[0]}..{seeds[-1]} per profile (never recorded): the robot
+fetches the marker (autonomous), brings it to the human's hand (remote cooperation), writes a capital with the
+human (physical interaction) and puts the marker back when asked (autonomous). Each method's seed-{TRAIN_SEED}
+checkpoint{f'; "{HELD_OUT_LETTER_ROW}" writes only {letter}, the letter no recording holds' if letter else ''}.
+Window: {PHASE_WINDOW}; here from the handover to the human's release, the ticks the task scores its writing on.
+{DEFINITIONS}
+{SCORES_NOTE}
+{CONTROLLER_NOTE}
+{LATENCY_NOTE}
+Goals: IDAGC writing-phase theta < 60 deg, mu > 0.8 (the paper reports theta 78.5 deg, I_ASST 1.34 N,
+mu 64.7 %).{measured}
+
+{markdown_table([r for r in writing["rows"] if r["profile"] == "all"], TABLE_COLUMNS)}
+
+Per profile:
+
+{markdown_table([r for r in writing["rows"] if r["profile"] != "all"], TABLE_COLUMNS)}"""
+
+
 def _intent_example(test, predictors: dict, predict) -> dict:
     """The first test frame right after an intent change (else the first physical one), for Fig. 4d."""
     candidates = np.flatnonzero(test.after_change) if test.after_change.any() else np.flatnonzero(test.mode == 2)
@@ -377,7 +452,7 @@ def _held_out_section(intent: dict, columns: list[str]) -> str:
 
 
 def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, evaluations: dict, intent: dict,
-                 phri: dict, curve: list[dict]) -> Path:
+                 phri: dict, curve: list[dict], writing: dict) -> Path:
     from lerobot_env_ur5hrc.tasks import TASKS as TASK_RULES
 
     from .intent_eval import held_out_slice, ratio_to_best_baseline
@@ -390,7 +465,8 @@ def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, evaluat
     if train_rows:
         plots.loss_curve(train_rows, report_dir / "train_loss.png")
     plots.success_curve(curve, report_dir / "success_curve.png")
-    results = build_results(size, evaluations, intent, phri, TRAIN_SEED, curve)
+    intent = {**intent, "headroom": _headroom(intent)}  # computed from the rows, so never stale in a cache
+    results = build_results(size, evaluations, intent, phri, TRAIN_SEED, curve, writing=writing)
     success, progress = ({m: {t: r[key] for t, r in per_task.items()} for m, per_task in evaluations.items()}
                          for key in ("success", "progress"))
     stage_rows = [{"task": t.removesuffix("-v0"), "stages": " → ".join(TASK_RULES[t.removesuffix("-v0")].stages)}
@@ -416,7 +492,7 @@ def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, evaluat
     split = intent["split"]
     held_out = held_out_slice(split["held_out_profile"]) if split["held_out_profile"] else None
     in_distribution = [r for r in intent["rows"] if r["slice"] != held_out]
-    baselines = sorted({r["method"] for r in intent["rows"]} - {INTENT_ROW, HIE_ALONE_ROW})
+    baselines = _baselines(intent["rows"])
     ratios = {name: ratio_to_best_baseline(in_distribution, name, baselines=baselines)
               for name in (INTENT_ROW, HIE_ALONE_ROW)}
     commands = json.loads((out / "commands.json").read_text()) if (out / "commands.json").is_file() else []
@@ -487,6 +563,8 @@ human changed intent.
 
 {_table(main_slices, metric_cols)}
 
+{_headroom_section(intent)}
+
 e_avg / best baseline e_avg (goals: <= 0.33 overall, <= 0.13 after intent changes):
 {chr(10).join(f"- {name}: " + ", ".join(f"{k} {v:.2f}" for k, v in sorted(r.items())) for name, r in ratios.items() if r)}
 
@@ -504,10 +582,12 @@ e_avg / best baseline's (goal <= 0.33; the paper: 0.13): {_paper_ratio(intent)}
 ### At an intent change
 
 Mean position error over the next 0.5 s (mm) against the time since the scripted human changed intent,
-per 0.1 s; recovery_s: when the error has fallen halfway from its peak to its value 0.9 s after the change.
-The HIE reads the human's force, which leads the motion: it should recover before the kinematic baselines.
+per 0.1 s; recovery_s: when the error has fallen halfway from its peak to its value 0.9 s after the change;
+lead_ms: how much sooner than constant velocity, the one purely kinematic predictor (the learned baselines
+also read f_h), at the frames' 100 ms resolution.
+The HIE reads the human's force, which leads the motion: it should recover before the kinematic baseline.
 
-{_table(_change_rows(intent["change"]), ["method", "recovery_s", "0.0 s", "0.2 s", "0.4 s", "0.6 s", "0.8 s"])}
+{_table(_change_rows(intent["change"]), ["method", "recovery_s", "lead_ms", "0.0 s", "0.2 s", "0.4 s", "0.6 s", "0.8 s"])}
 
 ![error after an intent change](intent_change.png)
 
@@ -545,6 +625,10 @@ Per profile:
 
 ![pHRI](phri.png)
 
+### Writing task (the paper's Figs. 7-8)
+
+{_writing_section(writing)}
+
 ## Commands
 
 {_table(commands, ["stage", "seconds", "exit_code", "command"])}
@@ -553,6 +637,59 @@ Per profile:
     path.write_text(text)
     write_results(report_dir / "results.json", results)
     return path
+
+
+def _baselines(rows: list[dict]) -> list[str]:
+    """The methods of the intent rows that are baselines: not the HIE rows, not the privileged oracle."""
+    return sorted({r["method"] for r in rows} - {INTENT_ROW, HIE_ALONE_ROW, ORACLE_ROW})
+
+
+def _headroom(intent: dict) -> dict:
+    """headroom.headroom_table of the two HIE rows: ratio to the best baseline, share of the headroom to the oracle."""
+    from .headroom import headroom_table
+
+    oracle = intent.get("oracle") or {"skipped": "this intent.json was computed before the oracle existed"}
+    return headroom_table(intent["rows"], [INTENT_ROW, HIE_ALONE_ROW], _baselines(intent["rows"]),
+                          None if oracle["skipped"] else ORACLE_ROW, no_oracle=f"oracle skipped: {oracle['skipped']}")
+
+
+def _headroom_section(intent: dict) -> str:
+    """The bound under the long-horizon table: the oracle, each HIE row's ratio and headroom closed, the goal."""
+    from .headroom import HEADROOM_METRIC
+
+    oracle = intent.get("oracle") or {}
+    if oracle.get("skipped"):
+        head = f"Oracle skipped: {oracle['skipped']}."
+    else:
+        head = (f'Bound: "{ORACLE_ROW}" knows the scripted human\'s hidden plan (recorded per frame; simulator '
+                f"only, not a baseline), trained on the train episodes only; per mode it kept: {oracle.get('kept')}.")
+    rows, columns = [], ["method"]
+    for method, per_slice in intent["headroom"].items():  # one row per method, so a slice is a column pair
+        row, notes = {"method": method}, []
+        for slice_, e in per_slice.items():
+            row[f"ratio, {slice_}"] = "-" if e["ratio"] is None else e["ratio"]
+            row[f"headroom closed, {slice_}"] = "-" if e["headroom_closed"] is None else e["headroom_closed"]
+            notes += [e["why"]] if e["why"] else []  # each names its slice, or holds for every slice
+        rows.append({**row, "note": "; ".join(dict.fromkeys(notes))})
+        columns += [c for c in row if c not in columns]
+    goal = HEADROOM_GOAL
+    verdicts = []
+    for method, per_slice in intent["headroom"].items():
+        e = per_slice.get(goal["slice"], {})
+        if e.get("ratio") is None or e.get("headroom_closed") is None:
+            verdicts.append(f"{method} not checked ({e.get('why') or 'no ratio'})")
+        else:
+            met = e["ratio"] <= goal["ratio"] and e["headroom_closed"] >= goal["headroom_closed"]
+            verdicts.append(f"{method} {'met' if met else 'NOT met'} "
+                            f"({e['ratio']:.2f}x, {e['headroom_closed']:.2f} closed)")
+    return f"""{head}
+Ratio: the method's ADE over 1 s (`{HEADROOM_METRIC}`) / the best baseline's;
+headroom closed: (best baseline - method) / (best baseline - oracle), 0 at the best baseline, 1 at the oracle.
+
+{_table(rows, [*columns, "note"])}
+
+Goal ({goal["slice"]}: ratio <= {goal["ratio"]} and headroom closed >= {goal["headroom_closed"]}): \
+{"; ".join(verdicts)}."""
 
 
 def _paper_ratio(intent: dict) -> str:
@@ -600,7 +737,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.fresh and out.exists():
         shutil.rmtree(out)
     runner = Runner(out)
-    with tqdm(total=7, desc="idagc-report", unit="stage") as bar:
+    with tqdm(total=8, desc="idagc-report", unit="stage") as bar:
 
         def stage(name, fn, *fn_args):
             bar.set_postfix_str(name)
@@ -619,7 +756,9 @@ def main(argv: list[str] | None = None) -> int:
                       for t, r in evaluations[INTENT_METHOD].items()]
             intent = stage("intent", stage_intent, runner, size, out, root, split, checkpoint, args.device)
             phri = stage("pHRI", stage_phri, runner, size, out, checkpoint, args.device)
-            path = stage("write", write_report, args.report_dir, out, size, root, evaluations, intent, phri, curve)
+            writing = stage("writing", stage_writing, runner, size, out, checkpoints, args.device)
+            path = stage("write", write_report, args.report_dir, out, size, root, evaluations, intent, phri, curve,
+                         writing)
         except StageFailed as err:
             print(f"idagc-report: {err}", file=sys.stderr)
             return 1

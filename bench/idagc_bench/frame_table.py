@@ -29,6 +29,11 @@ def _to_numpy(column: pa.ChunkedArray, shape: tuple[int, ...]) -> np.ndarray:
     return flat.reshape(n) if shape in ((), (1,)) else flat.reshape((n, *shape))
 
 
+def has_feature(root: str | Path, key: str) -> bool:
+    """Whether the dataset at `root` has the feature `key` (datasets recorded before it was added lack it)."""
+    return key in _feature_shapes(Path(root))
+
+
 def load_columns(root: str | Path, keys: list[str]) -> dict[str, np.ndarray]:
     """{key: array (N, *shape)} over every frame of the dataset at `root`, in index order."""
     root = Path(root)

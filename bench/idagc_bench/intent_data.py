@@ -1,7 +1,8 @@
 """The intent-estimation test bed of a recorded dataset: X, Y and the groups the report slices by.
 
 X is what the HIE and every baseline see (the policy's eq. 1 gating, `intent_windows`), Y the
-`intent.future` label. Per-episode facts (human profile, frames where the
+`intent.future` label, `plan` the scripted human's own plan where the recorder stored it (the oracle's input,
+never a predictor's). Per-episode facts (human profile, frames where the
 scripted human changed intent) come from the recorder's side file
 `meta/ur5hrc_recording.json` when the dataset has one; a dataset without it
 (a real robot's) is evaluated overall only.
@@ -18,13 +19,16 @@ import torch
 from lerobot_policy_idagc.frames import sensor_to_base
 from lerobot_policy_idagc.intent import gated_intent_input
 
-from .frame_table import episode_split, load_columns
+from .frame_table import episode_split, has_feature, load_columns
 
 MANIFEST = Path("meta/ur5hrc_recording.json")
 FPS = 10
 AFTER_CHANGE_S = 1.0
 KEYS = ["observation.human", "observation.force", "observation.state", "intent.future", "intent.future_mask",
         "intent.mode", "episode_index", "frame_index"]
+# The recorder's privileged column (lerobot_env_ur5hrc.recording.features.PLAN_KEY), named here so that reading a
+# dataset does not import the simulator.
+PLAN_KEY = "privileged.human_plan"
 EE_ROTVEC = slice(10, 13)  # observation.state's ee_rx, ee_ry, ee_rz (docs/data_contract.md)
 
 
@@ -40,6 +44,7 @@ class IntentSet:
     task: np.ndarray  # (N,) str, the recorded task (e.g. "PHRIObstacle-v0"), "" when unknown
     after_change: np.ndarray  # (N,) bool: within AFTER_CHANGE_S after an intent change
     since_change_s: np.ndarray | None = None  # (N,) s since the episode's latest intent change, NaN before any
+    plan: np.ndarray | None = None  # (N, T_fut, 3) the scripted human's plan (privileged); None when not recorded
 
     def subset(self, keep: np.ndarray) -> "IntentSet":
         return IntentSet(**{name: None if getattr(self, name) is None else getattr(self, name)[keep]
@@ -74,7 +79,8 @@ def _episode_facts(root: Path) -> dict[int, dict]:
 
 def load_intent_set(root: str | Path) -> IntentSet:
     root = Path(root)
-    cols = load_columns(root, KEYS)
+    with_plan = has_feature(root, PLAN_KEY)
+    cols = load_columns(root, KEYS + [PLAN_KEY] * with_plan)
     facts = _episode_facts(root)
     episode, frame = cols["episode_index"], cols["frame_index"]
     profile = np.array([facts.get(int(e), {}).get("human_profile", "") for e in episode])
@@ -99,6 +105,7 @@ def load_intent_set(root: str | Path) -> IntentSet:
         task=task,
         after_change=after_change,
         since_change_s=since_change,
+        plan=cols[PLAN_KEY].astype(np.float32) if with_plan else None,
     )
 
 

@@ -3,7 +3,8 @@
 A predictor has `fit(X, Y, mask)` and `predict(X) -> (N, T_fut, 6)`, and may
 have `sample(X, k) -> (K, N, T_fut, 6)` (then minADE_K is reported). One that
 needs whole frames (the policy's HIE) has `predict_frames(IntentSet)` and
-`sample_frames(IntentSet, k)` instead. Slices: all test frames, the frames
+`sample_frames(IntentSet, k)` instead, and one that trains on whole frames (the
+privileged oracle, which reads the human's plan) `fit_frames(IntentSet)`. Slices: all test frames, the frames
 within 1 s after an intent change, each human profile, and apart from these
 the episodes of a profile held out of training (generalisation to a new human).
 """
@@ -44,7 +45,10 @@ def evaluate(predictors: dict, train: IntentSet, test: IntentSet, held_out_profi
     rows = []
     groups = slices(test, held_out_profile)
     for name, predictor in tqdm(predictors.items(), desc="intent predictors", disable=not progress):
-        predictor.fit(train.X, train.Y, train.mask)
+        if hasattr(predictor, "fit_frames"):
+            predictor.fit_frames(train)
+        else:
+            predictor.fit(train.X, train.Y, train.mask)
         pred, samples = predict(predictor, test)
         for group, keep in groups.items():
             metrics = intent_metrics(pred[keep], test.Y[keep], RATE_HZ, test.mask[keep],

@@ -67,6 +67,7 @@ class EpisodeTrace:
     mode: np.ndarray
     success: bool
     steps: int
+    info: dict  # the last step's (e.g. WritingAssist's "writing" figures)
 
     @property
     def physical(self) -> np.ndarray:
@@ -89,7 +90,7 @@ def rollout(env: gym.Env, controller, seed: int) -> EpisodeTrace:
         parts["x"].append(info["ee_pos_ticks"])
         parts["mode"].append(np.full(len(info["f_h_ticks"]), mode_during_step))
     return EpisodeTrace(**{k: np.concatenate(v) for k, v in parts.items()}, success=bool(info["is_success"]),
-                        steps=steps)
+                        steps=steps, info=info)
 
 
 def episode_metrics(trace: EpisodeTrace) -> dict:
@@ -113,8 +114,8 @@ def time_series(trace: EpisodeTrace) -> dict:
     }
 
 
-def summarize(episodes: list[dict]) -> list[dict]:
-    """Mean over episodes per (method, profile), plus each method over all profiles ("all")."""
+def summarize(episodes: list[dict], keys: tuple[str, ...] = METRIC_KEYS) -> list[dict]:
+    """Mean over episodes of each of `keys` per (method, profile), plus each method over all profiles ("all")."""
     groups: dict[tuple[str, str], list[dict]] = {}
     for e in episodes:
         groups.setdefault((e["method"], e["profile"]), []).append(e)
@@ -122,7 +123,7 @@ def summarize(episodes: list[dict]) -> list[dict]:
     rows = []
     for (method, profile), group in groups.items():
         row = {"method": method, "profile": profile, "episodes": len(group)}
-        for key in METRIC_KEYS:
+        for key in keys:
             values = np.array([np.nan if e[key] is None else e[key] for e in group], dtype=float)
             mean = np.nanmean(values) if (~np.isnan(values)).any() else np.nan
             row["success_rate" if key == "success" else key] = _json_float(mean)
@@ -296,11 +297,11 @@ def _json_floats(values: np.ndarray) -> list:
 TABLE_COLUMNS = ("method", "profile", "episodes", "theta_deg", "i_asst_n", "mu", "w_j", "w_pos_j", "success_rate")
 
 
-def markdown_table(rows: list[dict]) -> str:
-    lines = ["| " + " | ".join(TABLE_COLUMNS) + " |", "|" + "---|" * len(TABLE_COLUMNS)]
+def markdown_table(rows: list[dict], columns: tuple[str, ...] = TABLE_COLUMNS) -> str:
+    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
     for row in sorted(rows, key=lambda r: (r["profile"] != "all", r["profile"], r["method"])):
         cells = ["-" if row[c] is None else f"{row[c]:.2f}" if isinstance(row[c], float) else str(row[c])
-                 for c in TABLE_COLUMNS]
+                 for c in columns]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 

@@ -66,12 +66,22 @@ class PolicyRunner:
             raise ValueError(f"the simulator renders square cameras of one size, the policy wants {sorted(shapes)}")
         return next(iter(shapes))[0]
 
+    @property
+    def has_mode_head(self) -> bool:
+        """Whether the policy predicts the collaboration mode (IDAGC with its mode head; not ACT or BAKU)."""
+        return bool(getattr(self.config, "use_mode_head", False)) and hasattr(self.policy, "predict_mode")
+
     def reset(self) -> None:
         self.policy.reset()
 
-    @torch.no_grad()
     def __call__(self, observation: dict, task: str) -> np.ndarray:
         """One env observation (unbatched dict, as `env.step` returns it) -> the (7,) action."""
+        return self.act(observation, task)[0]
+
+    @torch.no_grad()
+    def act(self, observation: dict, task: str, with_mode: bool = False) -> tuple[np.ndarray, int | None]:
+        """The (7,) action and, `with_mode` and a mode head given, the mode it predicts (0 autonomous, 1 remote,
+        2 physical; None otherwise): one more encoder pass, so only on request."""
         missing = [k for k in self.config.input_features if k not in self._expected_keys(observation)]
         if missing:
             raise ValueError(f"the policy needs {missing}, the observation has keys {sorted(observation)} "
@@ -79,9 +89,10 @@ class PolicyRunner:
         batch = preprocess_observation(_as_batch_of_one(observation))
         batch["task"] = [task]
         batch = self.preprocessor(self.env_preprocessor(batch))
+        mode = int(self.policy.predict_mode(batch)[0]) if with_mode and self.has_mode_head else None
         action = self.postprocessor(self.policy.select_action(batch))
         action = self.env_postprocessor({"action": action})["action"]
-        return action.to("cpu").numpy()[0]
+        return action.to("cpu").numpy()[0], mode
 
     @staticmethod
     def _expected_keys(observation: dict) -> set[str]:

@@ -20,6 +20,7 @@ BOOTSTRAP_RESAMPLES = 2000
 INTENT_METRICS = ("e_avg_mm", "e_max_mm", "ade_0.1s_mm", "fde_0.1s_mm", "ade_0.5s_mm", "fde_0.5s_mm", "ade_1s_mm",
                   "fde_1s_mm", "min_ade_1s_mm")
 PHRI_METRICS = ("theta_deg", "i_asst_n", "mu", "w_j", "w_pos_j", "success_rate", "episodes")
+WRITING_METRICS = (*PHRI_METRICS, "handed_over", "tracking_error_mm", "switch_latency_steps", "missed_switches")
 SEEDED_ROW = re.compile(r"^(?P<method>.*) \(seed (?P<seed>\d+)\)$")
 
 
@@ -74,7 +75,8 @@ def success_by_method(evaluations: dict, train_seed: int) -> dict:
 
 
 def build_results(size, evaluations: dict, intent: dict, phri: dict, train_seed: int, curve: list[dict],
-                  command: list[str] | None = None) -> dict:
+                  command: list[str] | None = None, writing: dict | None = None) -> dict:
+    """`writing`: stage_writing's result; its rows are [] where the stage was skipped."""
     return {
         "schema_version": SCHEMA_VERSION,
         "commit": commit(),
@@ -86,10 +88,14 @@ def build_results(size, evaluations: dict, intent: dict, phri: dict, train_seed:
         "curve": curve,
         "intent": [{"method": r["method"], "slice": r["slice"], "frames": r["frames"],
                     **{k: r[k] for k in INTENT_METRICS if k in r}} for r in intent["rows"]],
+        # {method: {slice: {ratio, headroom_closed, why}}}: against the best baseline and the privileged oracle
+        "intent_headroom": intent.get("headroom", {}),
         "intent_paper_protocol": intent.get("paper", {}).get("rows", []),
         "intent_change": intent.get("change", {}),
         "phri": [{"method": r["method"], "profile": r["profile"], **{k: r[k] for k in PHRI_METRICS if k in r}}
                  for r in phri["rows"]],
+        "writing": [{"method": r["method"], "profile": r["profile"], **{k: r[k] for k in WRITING_METRICS if k in r}}
+                    for r in (writing or {}).get("rows", [])],
     }
 
 

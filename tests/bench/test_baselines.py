@@ -38,6 +38,21 @@ def test_trained_beats_untrained(name):
     assert e1 < 0.75 * e0, (name, e0, e1)
 
 
+def test_training_stops_once_the_validation_loss_stalls_and_keeps_its_best_weights():
+    import torch
+
+    X, Y = _windows(40, seed=0)  # few windows: a long fit overfits, so the validation loss turns
+    model = ALL_BASELINES["lstm"](horizon=T_FUT, hidden=32, epochs=300, batch_size=8, patience=3).fit(X, Y)
+    assert model.epochs_run < 300 and len(model.validation_losses) == model.epochs_run
+    assert np.argmin(model.validation_losses) == model.epochs_run - 1 - 3  # the last 3 epochs never improved
+    inputs, targets, weights = model._training_data(X, Y[:, :T_FUT], np.ones(Y.shape[:2], np.float32))
+    tail = slice(len(X) - 4, None)  # VALIDATION_FRACTION of 40 rows
+    with torch.no_grad():
+        kept = float(model._loss(torch.from_numpy(model.x_norm(inputs[tail])), torch.from_numpy(model.y_norm(targets[tail])),
+                                 torch.from_numpy(weights[tail])))
+    assert kept == pytest.approx(min(model.validation_losses), rel=1e-5)  # the best epoch's weights are the ones kept
+
+
 def test_constant_velocity_is_exact_on_straight_lines():
     t = (np.arange(T_OBS + T_FUT) - T_OBS + 1) / RATE
     v = np.array([0.1, -0.2, 0.05])

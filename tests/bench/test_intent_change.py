@@ -26,3 +26,13 @@ def test_frame_errors_average_the_next_half_second_of_valid_samples():
     mask = np.ones((2, 100), np.float32)
     mask[1, 10:] = 0
     assert np.allclose(frame_errors(pred, true, mask), [10.0, 10.0])
+
+
+def test_lead_is_how_much_sooner_than_the_kinematic_baseline_a_method_recovers():
+    from idagc_bench.cli import _change_rows
+
+    curve = [{"t_s": 0.0, "error_mm": 10.0}]
+    rows = {r["method"]: r for r in _change_rows({"constant_velocity": {"curve": curve, "recovery_s": 0.5},
+                                                  "IDAGC (HIE)": {"curve": curve, "recovery_s": 0.3}})}
+    assert rows["IDAGC (HIE)"]["lead_ms"] == 200.0 and rows["constant_velocity"]["lead_ms"] == 0.0
+    assert rows["IDAGC (HIE)"]["0.0 s"] == 10.0 and np.isnan(rows["IDAGC (HIE)"]["0.2 s"])

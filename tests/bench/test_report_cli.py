@@ -35,7 +35,7 @@ def smoke_report(tmp_path_factory):
 
 
 def test_results_json_holds_every_number_of_the_report(smoke_report):
-    from idagc_bench.results import INTENT_METRICS, SCHEMA_VERSION, markdown_success_table
+    from idagc_bench.results import INTENT_METRICS, SCHEMA_VERSION, WRITING_METRICS, markdown_success_table
 
     results = json.loads((smoke_report / "report" / "results.json").read_text())
     assert results["schema_version"] == SCHEMA_VERSION and results["size"] == "smoke"
@@ -51,7 +51,15 @@ def test_results_json_holds_every_number_of_the_report(smoke_report):
         assert entry["mean"]["success"] == pytest.approx(sum(values) / 2)
         assert entry["mean"]["episodes"] == sum(r["episodes"] for r in entry["per_seed"].values()) == 4
     intent_methods = {r["method"] for r in results["intent"]}
-    assert {"IDAGC (HIE)", "constant_velocity"} <= intent_methods
+    assert {"IDAGC (HIE)", "constant_velocity", "oracle (human's plan, privileged)"} <= intent_methods
+    headroom = results["intent_headroom"]  # {method: {slice: {ratio, headroom_closed, why}}}
+    assert set(headroom) == {"IDAGC (HIE)", "HIE alone (baselines' training)"}
+    for per_slice in headroom.values():
+        assert set(per_slice) == {"all", "after intent change"}
+        for entry in per_slice.values():
+            assert set(entry) == {"ratio", "headroom_closed", "why"}
+            assert (entry["headroom_closed"] is None) == (entry["why"] is not None)
+    assert headroom["IDAGC (HIE)"]["all"]["ratio"] > 0  # the smoke test split always has an "all" slice
     assert all(set(INTENT_METRICS[:2]) <= set(r) for r in results["intent"])
     for entry in idagc.values():
         low, high = entry["mean"]["ci95"]
@@ -60,6 +68,15 @@ def test_results_json_holds_every_number_of_the_report(smoke_report):
     assert curve_steps == [2, 4] and len(results["curve"]) == 8  # the step-2 checkpoint and the last, per task
     phri = {r["method"] for r in results["phri"] if r["profile"] == "all"}
     assert "full-time admittance" in phri and all({"theta_deg", "i_asst_n", "mu"} <= set(r) for r in results["phri"])
+    writing = {(r["method"], r["profile"]): r for r in results["writing"]}
+    writing_methods = ("IDAGC", "IDAGC, held-out letter", "full-time admittance", "role switching",
+                       "expert (privileged)")  # the seed-1000 run only; the seed-1001 one is not a row here
+    assert set(writing) == {(m, p) for m in writing_methods for p in ("nominal", "all")}
+    for row in writing.values():
+        assert set(WRITING_METRICS) <= set(row) and row["episodes"] == 1 and row["success_rate"] in (0.0, 1.0)
+    # IDAGC's mode head was read every step (no switch in 5 steps: none missed); the others have none.
+    assert writing[("IDAGC", "all")]["missed_switches"] == 0.0
+    assert writing[("expert (privileged)", "all")]["missed_switches"] is None
     table = markdown_success_table(results)
     assert table.splitlines()[0] == "| method | PHRIObstacle | RemoteHandover | GuidedPlace | WritingAssist |"
     assert any(line.startswith("| IDAGC | ") and " / " in line for line in table.splitlines())
@@ -71,7 +88,7 @@ def test_report_has_every_table_and_figure(smoke_report):
         assert (report / name).is_file() and (report / name).stat().st_size > 0, name
     text = (report / "index.md").read_text()
     for heading in ("## Dataset", "## Training", "## Task success", "## Intent estimation",
-                    "## Physical interaction quality", "## Commands"):
+                    "## Physical interaction quality", "### Writing task (the paper's Figs. 7-8)", "## Commands"):
         assert heading in text, heading
     success_section = text.split("## Task success")[1].split("## Intent estimation")[0]
     success_rows = [line for line in success_section.splitlines() if line.startswith("| IDAGC |") and "[" not in line]
@@ -91,20 +108,32 @@ def test_report_has_every_table_and_figure(smoke_report):
         assert (a, b) == (round(first), round(second)) and low <= mean <= high
         assert abs(mean - (first + second) / 2) <= 0.5
     assert "| PHRIObstacle | past the obstacle → guided to the goal → at the goal |" in success_section
+    assert "Bound: \"oracle (human's plan, privileged)\" knows the scripted human's hidden plan" in text
+    assert re.search(r"Goal \(after intent change: ratio <= 0.7 and headroom closed >= 0.5\): IDAGC \(HIE\) "
+                     r"(met|NOT met|not checked)", text)
     intent_rows = [line for line in text.splitlines() if re.match(r"\| (IDAGC \(HIE\)|lstm) \| all \|", line)]
     assert len(intent_rows) == 2
     for row in intent_rows:
         float(row.strip("|").split("|")[3])  # e_avg_mm parses
-    phri_rows = [line for line in text.splitlines()
+    phri_section = text.split("## Physical interaction quality")[1].split("### Writing task")[0]
+    phri_rows = [line for line in phri_section.splitlines()
                  if line.startswith(("| IDAGC | all |", "| full-time admittance | all |", "| role switching | all |"))]
     assert len(phri_rows) == 3
+    writing = text.split("### Writing task (the paper's Figs. 7-8)")[1].split("## Commands")[0]
+    assert "Goals: IDAGC writing-phase theta < 60 deg, mu > 0.8" in writing and "Mode-switch latency" in writing
+    for method in ("IDAGC", "IDAGC, held-out letter", "full-time admittance", "role switching", "expert (privileged)"):
+        rows = [line for line in writing.splitlines() if line.startswith(f"| {method} | ")]
+        assert [line.split(" | ")[1] for line in rows] == ["all", "nominal"], method  # both tables
 
 
 def test_every_number_traces_to_a_logged_command(smoke_report):
     out = smoke_report / "out"
     commands = json.loads((out / "commands.json").read_text())
     stages = {c["stage"] for c in commands}
-    assert {"record", "split", "train_idagc", "intent", "phri"} <= stages
+    assert {"record", "split", "train_idagc", "intent", "phri", "writing"} <= stages
+    episodes = json.loads((out / "writing.json").read_text())["episodes"]
+    assert {e["letter"] for e in episodes if e["method"] == "IDAGC, held-out letter"} == {"K"}
+    assert "K" not in {e["letter"] for e in episodes if e["method"] != "IDAGC, held-out letter"}
     assert {f"eval_idagc_{t}" for t in ("PHRIObstacle-v0", "RemoteHandover-v0", "GuidedPlace-v0", "WritingAssist-v0")} <= stages
     letter = [c["command"] for c in commands if c["stage"].startswith("eval_idagc_held_out_letter")]
     assert len(letter) == 2  # per training seed
@@ -137,7 +166,7 @@ def test_policy_and_baselines_train_on_split_json_and_the_held_out_profile_is_re
     held_out = f"held-out profile {split['held_out_profile']}"
     if split["held_out_episodes"]:
         held_rows = [line for line in text.splitlines() if re.match(rf"\| [^|]+ \| {held_out} \|", line)]
-        assert len(held_rows) == 6  # the policy's HIE, the HIE alone and four baselines
+        assert len(held_rows) == 7  # the policy's HIE, the HIE alone, four baselines and the oracle
         ratio_lines = text.split("e_avg / best baseline e_avg")[1].split("\n\n")[0]
         assert re.search(r"- IDAGC \(HIE\): .*\ball \d", ratio_lines) and held_out not in ratio_lines
     else:

@@ -27,6 +27,9 @@ def to_relative(X: np.ndarray, Y: np.ndarray | None = None):
     return Xr, Yr, p0
 
 
+VALIDATION_FRACTION = 0.1
+
+
 class Standardizer:
     def __init__(self, data: np.ndarray, center: bool = True):
         flat = data.reshape(-1, data.shape[-1])
@@ -46,10 +49,13 @@ class TorchBaseline:
     center_targets = True  # False: targets are only scaled, so a zero output means a zero target
 
     def __init__(self, horizon: int = 100, hidden: int = 128, lr: float = 1e-3, epochs: int = 30,
-                 batch_size: int = 256, seed: int = 0):
+                 batch_size: int = 256, seed: int = 0, patience: int = 5):
+        """`epochs` is the most it trains; it stops earlier, with its best weights, once the validation loss
+        (the last VALIDATION_FRACTION of the training rows) has not improved for `patience` epochs."""
         self.horizon, self.hidden, self.lr = horizon, hidden, lr
-        self.epochs, self.batch_size, self.seed = epochs, batch_size, seed
+        self.epochs, self.batch_size, self.seed, self.patience = epochs, batch_size, seed, patience
         self.net: nn.Module | None = None
+        self.epochs_run, self.validation_losses = 0, []
 
     # -- subclass hooks -------------------------------------------------
     def _build(self, n_channels: int, t_obs: int) -> nn.Module:
@@ -78,13 +84,36 @@ class TorchBaseline:
         ys = torch.from_numpy(self.y_norm(targets))
         ws = torch.from_numpy(weights)
         gen = torch.Generator().manual_seed(self.seed)
-        self.net.train()
-        for _ in tqdm(range(self.epochs), desc=type(self).__name__, disable=not progress):
-            for idx in torch.randperm(len(xs), generator=gen).split(self.batch_size):
+        # The rows come episode by episode: the last ones are mostly whole episodes the fit never sees, so the
+        # validation loss measures generalisation, not memory of overlapping neighbour windows.
+        n_fit = len(xs) - max(1, int(len(xs) * VALIDATION_FRACTION)) if len(xs) > 1 else len(xs)
+        best, best_state, stale, self.validation_losses = float("inf"), None, 0, []
+        bar = tqdm(range(self.epochs), desc=type(self).__name__, disable=not progress)
+        for self.epochs_run in range(1, self.epochs + 1):
+            self.net.train()
+            for idx in torch.randperm(n_fit, generator=gen).split(self.batch_size):
                 loss = self._loss(xs[idx], ys[idx], ws[idx])
                 opt.zero_grad()
                 loss.backward()
                 opt.step()
+            bar.update()
+            if n_fit == len(xs):
+                continue
+            self.net.eval()
+            with torch.no_grad():
+                chunks = torch.arange(n_fit, len(xs)).split(4096)
+                validation = sum(float(self._loss(xs[i], ys[i], ws[i])) * len(i) for i in chunks) / (len(xs) - n_fit)
+            self.validation_losses.append(validation)
+            if validation < best:
+                best, stale = validation, 0
+                best_state = {k: v.clone() for k, v in self.net.state_dict().items()}
+            else:
+                stale += 1
+                if stale >= self.patience:
+                    break
+        bar.close()
+        if best_state is not None:
+            self.net.load_state_dict(best_state)
         self.net.eval()
         return self
 
