@@ -1,8 +1,17 @@
 #!/usr/bin/env bash
 # Creates .venv with Python 3.12 and installs the policy, the simulator and the bench (editable) with their pinned LeRobot.
 # Idempotent: re-running only reinstalls when the project files changed.
+# --libero: then also .venv-libero for LeRobot's LIBERO env, offline (scripts/setup_libero.sh says why a venv of its own).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+libero=false
+for arg in "$@"; do
+  case "$arg" in
+    --libero) libero=true ;;
+    *) echo "usage: $0 [--libero]" >&2; exit 2 ;;
+  esac
+done
 
 find_python312() {
   if command -v python3.12 >/dev/null 2>&1 && python3.12 -c 'import sys; assert sys.version_info[:2] == (3, 12)' 2>/dev/null; then
@@ -35,3 +44,4 @@ if [ ! -f "$stamp" ]; then
   touch "$stamp"
 fi
 echo "environment ready: $(.venv/bin/python --version), lerobot $(.venv/bin/python -c 'import importlib.metadata as m; print(m.version("lerobot"))')"
+if [ "$libero" = true ]; then bash scripts/setup_libero.sh; fi

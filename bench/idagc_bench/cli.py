@@ -252,7 +252,7 @@ def stage_intent(runner: Runner, size: RunSize, out: Path, root: Path, split: di
     result_path = out / "intent.json"
     if result_path.is_file():
         cached = json.loads(result_path.read_text())
-        if cached.get("split") == split and {"paper", "change", "oracle"} <= set(cached):  # an older one lacks them
+        if cached.get("split") == split and {"paper", "change", "oracle", "epochs_run"} <= set(cached):  # older: lack them
             return cached
     from .baselines import ALL_BASELINES
     from .baselines.oracle import PlanOracle, skip_reason
@@ -281,7 +281,8 @@ def stage_intent(runner: Runner, size: RunSize, out: Path, root: Path, split: di
     result = {"rows": rows, "train_frames": len(train), "test_frames": len(test), "held_out_frames": len(held_out),
               "example": example, "split": split, "paper": paper, "change": change,
               "oracle": {"method": ORACLE_ROW, "skipped": skipped,
-                         "kept": None if skipped else predictors[ORACLE_ROW].describe()}}
+                         "kept": None if skipped else predictors[ORACLE_ROW].describe()},
+              "epochs_run": {name: p.epochs_run for name, p in predictors.items() if getattr(p, "epochs_run", 0)}}
     result_path.write_text(json.dumps(result, indent=1) + "\n")
     return result
 
@@ -591,8 +592,11 @@ The HIE reads the human's force, which leads the motion: it should recover befor
 
 ![error after an intent change](intent_change.png)
 
-"{HIE_ALONE_ROW}" is the policy's HIE architecture trained on its own, with the baselines' inputs, loop
-and {size.intent_epochs} epochs (batch 64): it separates the architecture from the joint training budget of the policy.
+"{HIE_ALONE_ROW}" is the policy's HIE architecture trained on its own, with the baselines' inputs and loop
+(batch 64): it separates the architecture from the joint training budget of the policy. Every learned
+predictor trains until its validation loss (the last tenth of the train rows) has not improved for 5 epochs,
+at most {size.intent_epochs}, and keeps its best epoch; epochs run:
+{", ".join(f"{name} {n}" for name, n in intent["epochs_run"].items()) or "-"}.
 
 Per human profile:
 

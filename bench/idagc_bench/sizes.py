@@ -73,7 +73,7 @@ class RunSize:
     eval_batch_size: int
     # --policy.* overrides per policy type; empty = the paper-sized defaults.
     overrides: dict = field(default_factory=dict)
-    intent_epochs: int = 30
+    intent_epochs: int = 30  # the most an intent predictor trains; it stops once its validation loss stalls
     eval_episode_length: int | None = None  # None: each task's own limit
     # torch threads of lerobot-train on CPU (None: the caller's OMP_NUM_THREADS, else 1). Tiny models train
     # fastest on one; the CPU-sized IDAGC updated in 0.30 s on 2 threads vs 0.48 s on 1 (batch 24, idle 2 cores).
@@ -204,7 +204,7 @@ CPU = RunSize(
         "act": dict(dim_model=128, n_heads=4, dim_feedforward=512, n_encoder_layers=4, n_vae_encoder_layers=2,
                     optimizer_lr=3e-4, optimizer_lr_backbone=3e-4),
     },
-    intent_epochs=30,
+    intent_epochs=100,  # at most: each intent predictor stops once its validation loss stalls
     phri_seeds_per_profile=4,
     parallel_runs=2,
     checkpoint_every=400,

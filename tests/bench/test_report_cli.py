@@ -115,6 +115,7 @@ def test_report_has_every_table_and_figure(smoke_report):
     assert len(intent_rows) == 2
     for row in intent_rows:
         float(row.strip("|").split("|")[3])  # e_avg_mm parses
+    assert re.search(r"epochs run:\n.*HIE alone \(baselines' training\) 1\b", text)  # smoke: at most 1 epoch
     phri_section = text.split("## Physical interaction quality")[1].split("### Writing task")[0]
     phri_rows = [line for line in phri_section.splitlines()
                  if line.startswith(("| IDAGC | all |", "| full-time admittance | all |", "| role switching | all |"))]

@@ -1,0 +1,213 @@
+"""The paper's Table I (LIBERO-90 91.1 %, LIBERO-10 91.0 % for IDAGC; BAKU 90 / 86 %) as an analog on the
+LIBERO tasks the scripted controller solves: per suite one multi-task dataset of scripted demonstrations,
+each method trained per seed with `lerobot-train`, evaluated with LeRobot's own `lerobot-eval
+--env.type=libero` on the init states the recording left out (0 .. eval_episodes-1).
+
+What the analog can and cannot show: LIBERO has no force, no human and no intent labels, and LeRobot's libero
+env gives a policy only the two cameras and the 8-D state, so IDAGC without force and without the HIE (what
+the paper ran, "we disable the force encoder") is, in this plugin, the bench's BAKU row (`sizes.METHODS`):
+the two rows of Table I are one configuration here. The table therefore reports that row, IDAGC without FiLM
+(what the language conditioning adds) and LeRobot's ACT (no language; the MT-ACT stand-in).
+
+    python -m idagc_bench.libero table1 --screen screen_90.json screen_10.json --out runs/libero_table1 --plan
+    python -m idagc_bench.libero table1 --screen screen_90.json screen_10.json --out runs/libero_table1 --size cpu
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..sizes import METHODS, policy_flags, slug
+
+# The flags a LIBERO dataset needs on top of a method's: its actions are OSC deltas, not EE poses (no state
+# anchors), and it runs at 20 Hz.
+LIBERO_IDAGC_FLAGS = policy_flags({"extras.action_anchor_state_indices": "[]", "extras.action_offset_scales": "[]",
+                                   "acting.control_rate_hz": 20})
+ROWS = {
+    "IDAGC (no force, no HIE) = BAKU": METHODS["BAKU"] + LIBERO_IDAGC_FLAGS,
+    "IDAGC without FiLM": METHODS["BAKU"] + LIBERO_IDAGC_FLAGS + ["--policy.use_film=false"],
+    "ACT": METHODS["ACT"],
+}
+PAPER = {"IDAGC (no force, no HIE) = BAKU": {"libero_90": (91.1, 90.0), "libero_10": (91.0, 86.0)}}  # (IDAGC, BAKU)
+
+
+@dataclass(frozen=True)
+class Table1Size:
+    name: str
+    demos_per_task: int
+    image_size: int
+    seeds: tuple[int, ...]
+    eval_episodes: int  # per task per seed
+    train_steps: int
+    batch_size: int
+    max_tasks_per_suite: int | None
+    rows: tuple[str, ...] = tuple(ROWS)
+    model: tuple[str, ...] = ()  # extra idagc flags (smaller nets on CPU)
+    video: bool = True
+    device: str = "cpu"
+
+
+# The paper: 50 demonstrations, 128 px, 10 policies per task. This: 30 scripted demonstrations per solved task
+# (init states 20..49), 3 seeds, 20 evaluation episodes per task per seed (init states 0..19).
+PAPER_LIKE = Table1Size("paper", demos_per_task=30, image_size=128, seeds=(1000, 1001, 1002), eval_episodes=20,
+                        train_steps=30000, batch_size=64, max_tasks_per_suite=None, device="cuda")
+CPU = Table1Size("cpu", demos_per_task=10, image_size=64, seeds=(1000,), eval_episodes=10, train_steps=3000,
+                 batch_size=16, max_tasks_per_suite=5,
+                 model=("--policy.dim_model=128", "--policy.n_layers=4", "--policy.dim_feedforward=512",
+                        "--policy.head_hidden_dim=256", "--policy.spatial_softmax_keypoints=32"))
+# The test's end to end: one demonstration, 32 px, a few steps; proves the path, measures nothing.
+TINY = Table1Size("tiny", demos_per_task=1, image_size=32, seeds=(1000,), eval_episodes=1, train_steps=2,
+                  batch_size=2, max_tasks_per_suite=1, rows=("IDAGC (no force, no HIE) = BAKU",),
+                  model=("--policy.dim_model=32", "--policy.n_layers=2", "--policy.n_heads=2",
+                         "--policy.dim_feedforward=64", "--policy.head_hidden_dim=64",
+                         "--policy.spatial_softmax_keypoints=8", "--policy.dropout=0.0"),
+                  video=False)
+SIZES = {s.name: s for s in (PAPER_LIKE, CPU, TINY)}
+
+
+def solved_tasks(screen_files: list[Path], min_rate: float = 0.9) -> dict[str, list[int]]:
+    """suite -> task ids the controller solved in >= min_rate of a full screen."""
+    out: dict[str, list[int]] = {}
+    for path in screen_files:
+        data = json.loads(Path(path).read_text())
+        for row in data["results"]:
+            full = row["episodes"] == data["episodes"] and row["episodes"] > 0
+            if full and row["successes"] / row["episodes"] >= min_rate:
+                suite, _, tid = row["task"].partition(":")
+                out.setdefault(suite, []).append(int(tid))
+    return {suite: sorted(ids) for suite, ids in out.items()}
+
+
+def _bin(name: str) -> str:
+    return str(Path(sys.executable).with_name(name))
+
+
+def record_command(suite: str, task_ids: list[int], size: Table1Size, root: Path) -> list[str]:
+    cmd = [sys.executable, "-m", "idagc_bench.libero", "record", "--tasks", ",".join(f"{suite}:{i}" for i in task_ids),
+           "--episodes", str(size.demos_per_task), "--root", str(root), "--repo-id", f"local/libero_scripted_{suite}",
+           "--image-size", str(size.image_size)]
+    return cmd + ([] if size.video else ["--no-video"])
+
+
+def train_command(row: str, suite: str, size: Table1Size, data: Path, out: Path, seed: int) -> list[str]:
+    flags = list(ROWS[row])
+    if "--policy.type=idagc" in flags:
+        flags += list(size.model)
+    return [_bin("lerobot-train"), *flags, f"--dataset.repo_id=local/libero_scripted_{suite}", f"--dataset.root={data}",
+            "--dataset.use_imagenet_stats=false", f"--output_dir={out}", f"--steps={size.train_steps}",
+            f"--batch_size={size.batch_size}", "--num_workers=0", f"--save_freq={size.train_steps}",
+            f"--log_freq={max(1, min(200, size.train_steps))}", "--policy.push_to_hub=false",
+            f"--policy.device={size.device}", "--wandb.enable=false", f"--seed={seed}"]
+
+
+def eval_command(suite: str, task_ids: list[int], size: Table1Size, checkpoint: Path, out: Path, seed: int,
+                 episode_length: int | None = None) -> list[str]:
+    cmd = [_bin("lerobot-eval"), f"--policy.path={checkpoint}", "--env.type=libero", f"--env.task={suite}",
+           f"--env.task_ids=[{','.join(map(str, task_ids))}]", f"--env.observation_height={size.image_size}",
+           f"--env.observation_width={size.image_size}", f"--eval.n_episodes={size.eval_episodes}",
+           f"--eval.batch_size={min(size.eval_episodes, 10)}", "--eval.use_async_envs=false",
+           f"--policy.device={size.device}",
+           f"--output_dir={out}", f"--seed={seed}"]
+    return cmd + ([f"--env.episode_length={episode_length}"] if episode_length else [])
+
+
+def plan(tasks: dict[str, list[int]], size: Table1Size, out: Path, episode_length: int | None = None):
+    """(name, done-marker, command) for every stage, in order: record per suite, then train and evaluate."""
+    stages = []
+    for suite, ids in tasks.items():
+        ids = ids[: size.max_tasks_per_suite] if size.max_tasks_per_suite else ids
+        data = out / "data" / suite
+        stages.append((f"record {suite}", data / "meta" / "scripted_libero.json",
+                       record_command(suite, ids, size, data)))
+        for row in size.rows:
+            for seed in size.seeds:
+                run = out / "train" / suite / f"{slug(row)}_seed_{seed}"
+                ckpt = run / "checkpoints" / "last" / "pretrained_model"
+                stages.append((f"train {row} {suite} seed {seed}", ckpt / "config.json",
+                               train_command(row, suite, size, data, run, seed)))
+                ev = out / "eval" / suite / f"{slug(row)}_seed_{seed}"
+                stages.append((f"eval {row} {suite} seed {seed}", ev / "eval_info.json",
+                               eval_command(suite, ids, size, ckpt, ev, seed + 100000, episode_length)))
+    return stages
+
+
+def run(stages, log) -> None:
+    for name, marker, cmd in stages:
+        if marker.exists():
+            log(f"[done] {name}")
+            continue
+        log(f"[run] {name}: {' '.join(cmd)}")
+        start = time.perf_counter()
+        proc = subprocess.run(cmd, stdin=subprocess.DEVNULL, capture_output=True, text=True)
+        if proc.returncode != 0:
+            raise RuntimeError(f"{name} failed ({proc.returncode}):\n{proc.stdout[-4000:]}\n{proc.stderr[-4000:]}")
+        log(f"[ok] {name} in {time.perf_counter() - start:.0f} s")
+
+
+def collect(tasks: dict[str, list[int]], size: Table1Size, out: Path) -> dict:
+    """Success per row and suite: mean over seeds of the pc_success over the suite's tasks, and its spread."""
+    table = {}
+    for suite in tasks:
+        for row in size.rows:
+            rates = []
+            for seed in size.seeds:
+                info = out / "eval" / suite / f"{slug(row)}_seed_{seed}" / "eval_info.json"
+                if info.exists():
+                    rates.append(json.loads(info.read_text())["overall"]["pc_success"])
+            if rates:
+                mean = sum(rates) / len(rates)
+                spread = (sum((r - mean) ** 2 for r in rates) / (len(rates) - 1)) ** 0.5 if len(rates) > 1 else None
+                table.setdefault(row, {})[suite] = {"pc_success": mean, "std_over_seeds": spread, "seeds": rates}
+    return table
+
+
+def markdown(table: dict, tasks: dict[str, list[int]], size: Table1Size) -> str:
+    suites = list(tasks)
+    lines = [f"LIBERO analog of Table I ({size.name}: {size.demos_per_task} scripted demos per task, "
+             f"{size.image_size} px, {len(size.seeds)} seed(s), {size.eval_episodes} episodes per task per seed)", "",
+             "| method | " + " | ".join(f"{s} ({len(tasks[s])} tasks)" for s in suites) + " |",
+             "|---" * (len(suites) + 1) + "|"]
+    for row, cells in table.items():
+        vals = []
+        for s in suites:
+            c = cells.get(s)
+            vals.append("-" if c is None else f"{c['pc_success']:.1f} %" + (
+                f" ± {c['std_over_seeds']:.1f}" if c["std_over_seeds"] is not None else ""))
+        lines.append(f"| {row} | " + " | ".join(vals) + " |")
+    lines += ["", "Paper (all tasks, 50 human demos): IDAGC 91.1 / 91.0 %, BAKU 90 / 86 % (LIBERO-90 / LIBERO-10)."]
+    return "\n".join(lines) + "\n"
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("--screen", nargs="+", required=True, help="screen JSONs of `screen --out`")
+    parser.add_argument("--out", required=True)
+    parser.add_argument("--size", choices=sorted(SIZES), default="cpu")
+    parser.add_argument("--min-rate", type=float, default=0.9)
+    parser.add_argument("--plan", action="store_true", help="print the stages and exit")
+    parser.add_argument("--episode-length", type=int, help="cap on eval steps (default: LeRobot's per suite)")
+
+
+def main(args) -> int:
+    size = SIZES[args.size]
+    tasks = solved_tasks([Path(p) for p in args.screen], args.min_rate)
+    if not tasks:
+        print("no task passed the screen", file=sys.stderr)
+        return 1
+    out = Path(args.out)
+    stages = plan(tasks, size, out, args.episode_length)
+    if args.plan:
+        for name, marker, cmd in stages:
+            print(f"# {name}{'  (done)' if marker.exists() else ''}\n{' '.join(cmd)}")
+        return 0
+    run(stages, lambda m: print(m, flush=True))
+    table = collect(tasks, size, out)
+    (out / "table1.json").write_text(json.dumps({"size": size.name, "tasks": tasks, "table": table}, indent=1))
+    (out / "table1.md").write_text(markdown(table, tasks, size))
+    print(markdown(table, tasks, size))
+    return 0
+
