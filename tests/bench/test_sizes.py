@@ -6,7 +6,7 @@ from idagc_bench.sizes import CPU, FULL
 
 def test_ablations_add_each_table_i_row_with_its_switch_and_the_sizes_model():
     size = CPU.with_ablations()
-    assert size.methods[:2] == CPU.methods and len(size.methods) == 6
+    assert size.methods[:3] == CPU.methods and len(size.methods) == 6  # IDAGC, ACT, BAKU, then three ablations
     switches = {"IDAGC no HIE": "--policy.use_intent=false", "IDAGC no force": "--policy.use_force=false",
                 "IDAGC without FiLM": "--policy.use_film=false"}
     for method, switch in switches.items():
