@@ -149,8 +149,8 @@ class RunSize:
 QUICK = RunSize(
     name="quick",
     methods=("IDAGC",),  # the whole story within README's 15-minute budget; comparisons from --size cpu up
-    # Recording is cheap (about an episode a second), data is not: 30 episodes per task instead of 12 took
-    # success from 0 / 30 / 0 to 20 / 50 / 60 % at the same 1500 steps (one seed, 10 episodes per task).
+    # Recording is cheap (about an episode a second): 12 -> 30 episodes per task took success from 0 / 30 / 0
+    # to 20 / 50 / 60 %, 40 scored 10 / 30 / 30 % (one seed, 10 episodes each: within the noise).
     episodes_per_task=40,
     image_size=64,
     train_steps=1500,
