@@ -26,6 +26,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -198,6 +199,25 @@ def _acting_variants(runner, checkpoint, device: str, env_options: dict) -> dict
             for name, overrides in variants.items()}
 
 
+def rollouts(gym_id: str, methods: dict, profiles: list[str], seeds: list[int], max_steps: int | None,
+             progress: bool, desc: str):
+    """Every method ({name: (controller, env options)}) on the same episodes, one env per method and profile:
+    yields (method, profile, seed, env, trace, wall seconds of the rollout) with a progress bar."""
+    limit = {} if max_steps is None else {"max_episode_steps": max_steps}
+    with tqdm(total=len(methods) * len(profiles) * len(seeds), desc=desc, unit="episode",
+              disable=not progress) as bar:
+        for profile in profiles:
+            for method, (controller, env_options) in methods.items():
+                env = gym.make(gym_id, human_profile=profile, **env_options, **limit)
+                bar.set_postfix_str(f"{method}, {profile}")
+                for seed in seeds:
+                    start = time.perf_counter()
+                    trace = rollout(env, controller, seed)
+                    yield method, profile, seed, env, trace, time.perf_counter() - start
+                    bar.update()
+                env.close()
+
+
 def run_phri_comparison(checkpoint, seeds, profiles, device: str = "cpu", progress: bool = True,
                         max_steps: int | None = None, with_expert: bool = False) -> dict:
     """Roll out IDAGC (the checkpoint), full-time admittance and role switching on the same episodes.
@@ -220,23 +240,13 @@ def run_phri_comparison(checkpoint, seeds, profiles, device: str = "cpu", progre
     }
     if with_expert:
         methods["expert (privileged)"] = (ExpertController(), {"render_cameras": False})
-    limit = {} if max_steps is None else {"max_episode_steps": max_steps}
     episodes, traces = [], {}
-    bar = tqdm(total=len(methods) * len(profiles) * len(seeds), desc="pHRI rollouts", unit="episode",
-               disable=not progress)
-    for profile in profiles:
-        for method, (controller, env_options) in methods.items():
-            env = gym.make(GYM_ID, human_profile=profile, **env_options, **limit)
-            bar.set_postfix_str(f"{method}, {profile}")
-            for seed in seeds:
-                trace = rollout(env, controller, seed)
-                metrics = {k: _json_float(v) if isinstance(v, float) else v for k, v in episode_metrics(trace).items()}
-                episodes.append({"method": method, "profile": profile, "seed": seed, **metrics})
-                if method not in traces:
-                    traces[method] = {"profile": profile, "seed": seed, **time_series(trace)}
-                bar.update()
-            env.close()
-    bar.close()
+    for method, profile, seed, _, trace, _ in rollouts(GYM_ID, methods, profiles, seeds, max_steps, progress,
+                                                       "pHRI rollouts"):
+        metrics = {k: _json_float(v) if isinstance(v, float) else v for k, v in episode_metrics(trace).items()}
+        episodes.append({"method": method, "profile": profile, "seed": seed, **metrics})
+        if method not in traces:
+            traces[method] = {"profile": profile, "seed": seed, **time_series(trace)}
     return {
         "task": GYM_ID, "checkpoint": str(checkpoint), "seeds": seeds, "profiles": profiles,
         "rows": summarize(episodes), "episodes": episodes, "traces": traces,

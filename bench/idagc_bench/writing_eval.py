@@ -21,18 +21,14 @@ and brings the marker and puts it back (`WritingPhaseOnly`).
 
 from __future__ import annotations
 
-import time
-
-import gymnasium as gym
 import numpy as np
-from tqdm.auto import tqdm
 
 from lerobot_env_ur5hrc.tasks.base import MODE_PHYSICAL
 from lerobot_env_ur5hrc.tasks.writing_assist import COVERAGE_GAP, PEN_LIFT, TRACKING_TOLERANCE, WRITING_HEIGHT
 
 from . import phri_controllers as baselines
 from .phri_eval import (METRIC_KEYS, ExpertController, PolicyController, _check_inputs, _json_float,
-                        episode_metrics, rollout, summarize)
+                        episode_metrics, rollouts, summarize)
 
 GYM_ID = "lerobot_env_ur5hrc/WritingAssist-v0"
 PHRI_KEYS = ("theta_deg", "i_asst_n", "mu", "w_j", "w_pos_j")
@@ -159,24 +155,14 @@ def run_writing_comparison(checkpoints: dict, seeds, profiles, device: str = "cp
         methods["full-time admittance"] = (WritingPhaseOnly(baselines.AdmittanceController()), no_cameras)
         methods["role switching"] = (WritingPhaseOnly(baselines.RoleSwitchingController()), no_cameras)
     methods["expert (privileged)"] = (ExpertController(), {"render_cameras": False})  # the reference
-    limit = {} if max_steps is None else {"max_episode_steps": max_steps}
     episodes = []
-    bar = tqdm(total=len(methods) * len(profiles) * len(seeds), desc="writing rollouts", unit="episode",
-               disable=not progress)
-    for profile in profiles:
-        for method, (controller, env_options) in methods.items():
-            env = gym.make(GYM_ID, human_profile=profile, **env_options, **limit)
-            bar.set_postfix_str(f"{method}, {profile}")
-            for seed in seeds:
-                start = time.perf_counter()
-                trace = rollout(env, controller, seed)
-                latencies = controller.latencies() if isinstance(controller, ModeRecordingPolicy) else None
-                episodes.append({"method": method, "profile": profile, "seed": seed,
-                                 "letter": env.unwrapped.task_rules.letter, **writing_episode(trace, latencies),
-                                 "wall_s": round(time.perf_counter() - start, 2)})
-                bar.update()
-            env.close()
-    bar.close()
+    for method, profile, seed, env, trace, seconds in rollouts(GYM_ID, methods, profiles, seeds, max_steps, progress,
+                                                               "writing rollouts"):
+        controller = methods[method][0]
+        latencies = controller.latencies() if isinstance(controller, ModeRecordingPolicy) else None
+        episodes.append({"method": method, "profile": profile, "seed": seed,
+                         "letter": env.unwrapped.task_rules.letter, **writing_episode(trace, latencies),
+                         "wall_s": round(seconds, 2)})
     return {"task": GYM_ID, "checkpoints": {k: str(v) for k, v in checkpoints.items()}, "seeds": seeds,
             "profiles": profiles, "held_out_letter": held_out_letter, "max_steps": max_steps,
             "rows": summarize(episodes, WRITING_KEYS), "episodes": episodes}
