@@ -124,7 +124,7 @@ def stage_train(runner: Runner, size: RunSize, out: Path, root: Path, method: st
     row = seed_row(method, seed)
     run_dir = out / "train" / slug(row)
     checkpoint = run_dir / "checkpoints" / "last" / "pretrained_model"
-    threads = threads or size.train_threads
+    threads = (threads or size.train_threads) if device == "cpu" else None  # on a GPU the caller's stay
     if (checkpoint / "model.safetensors").is_file():
         config = json.loads((checkpoint / "train_config.json").read_text())
         trained_on = config["dataset"].get("episodes")
@@ -133,7 +133,7 @@ def stage_train(runner: Runner, size: RunSize, out: Path, root: Path, method: st
             if step < size.train_steps:
                 runner.run(f"resume_{slug(row)}_from_{step}", [
                     "lerobot-train", f"--config_path={checkpoint / 'train_config.json'}", "--resume=true",
-                ], threads=threads if device == "cpu" else None, log=f"train_{slug(row)}", append=True)
+                ], threads=threads, log=f"train_{slug(row)}", append=True)
                 _keep_curve_checkpoints(run_dir, size)
             return checkpoint
         runner.note(f"drop_{slug(row)}", f"retrain {row}: its checkpoint trained on episodes {trained_on or 'all'} "
@@ -147,7 +147,7 @@ def stage_train(runner: Runner, size: RunSize, out: Path, root: Path, method: st
         f"--batch_size={size.batch_size}", "--num_workers=0" if device == "cpu" else "--num_workers=4",
         f"--save_freq={size.save_every}", f"--log_freq={max(1, size.train_steps // 30)}",
         "--policy.push_to_hub=false", f"--policy.device={device}", "--wandb.enable=false", f"--seed={seed}",
-    ], threads=threads if device == "cpu" else None)
+    ], threads=threads)
     _keep_curve_checkpoints(run_dir, size)
     return checkpoint
 
