@@ -1,9 +1,10 @@
 """Training-sample load time with IDAGC's action chunks: LeRobot's reader vs the plugin's column-only query.
 
 Records a small PNG dataset with the real simulator and expert (or reads --root), then loads the same random
-samples with `delta_timestamps` from IDAGCConfig (an action chunk of chunk_size + 1 rows), once with LeRobot
-0.6.1's `_query_hf_dataset` and once with `dataset_query.query_columns_only`, alternating to share the
-machine's noise. Prints a JSON object, then a table.
+samples with `delta_timestamps` from IDAGCConfig (an action chunk of chunk_size + 1 rows) with LeRobot
+0.6.1's `_query_hf_dataset`, with `lerobot_compat.query_columns_only` (the column selected once per dataset,
+as training reads), and with the column selected again for every sample (its first version), alternating to
+share the machine's noise. Prints a JSON object, then a table.
 
     python benchmarks/chunk_loading_speed.py [--episodes 4] [--image-size 64] [--items 200] [--root DIR]
 """
@@ -19,13 +20,24 @@ from lerobot.datasets.factory import resolve_delta_timestamps
 from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
 from lerobot_env_ur5hrc.recording.record import RecordConfig, record
-from lerobot_policy_idagc import IDAGCConfig, dataset_query
+from lerobot.datasets.dataset_reader import DatasetReader
 
-QUERIES = {"lerobot": dataset_query.ORIGINAL_QUERY, "columns_only": dataset_query.query_columns_only}
+from lerobot_policy_idagc import IDAGCConfig, lerobot_compat
+
+ORIGINAL_QUERY = DatasetReader._query_hf_dataset
+
+
+def columns_selected_per_sample(reader, query_indices):
+    reader.__dict__.pop("_idagc_columns", None)
+    return lerobot_compat.query_columns_only(reader, query_indices)
+
+
+QUERIES = {"lerobot": ORIGINAL_QUERY, "columns_per_sample": columns_selected_per_sample,
+           "columns_only": lerobot_compat.query_columns_only}
 
 
 def sample_ms(dataset: LeRobotDataset, indices: np.ndarray, query) -> float:
-    dataset_query.DatasetReader._query_hf_dataset = query
+    DatasetReader._query_hf_dataset = query
     start = time.perf_counter()
     for index in indices:
         dataset[int(index)]
@@ -56,7 +68,7 @@ def main() -> None:
         for _ in range(args.rounds):
             for name, query in QUERIES.items():
                 times[name].append(sample_ms(dataset, indices, query))
-        dataset_query.install()
+        DatasetReader._query_hf_dataset = ORIGINAL_QUERY
 
     results = {
         "frames": meta.total_frames, "cameras": len(meta.camera_keys), "image_size": meta.shapes[meta.camera_keys[0]],
@@ -64,10 +76,12 @@ def main() -> None:
         **{f"{name}_ms_per_sample": float(np.median(values)) for name, values in times.items()},
     }
     results["speedup"] = results["lerobot_ms_per_sample"] / results["columns_only_ms_per_sample"]
+    results["speedup_over_per_sample_select"] = (results["columns_per_sample_ms_per_sample"]
+                                                 / results["columns_only_ms_per_sample"])
     print(json.dumps(results, indent=2))
-    print(f"\n{'query':<14}{'ms/sample (median of rounds)':>30}")
+    print(f"\n{'query':<20}{'ms/sample (median of rounds)':>30}")
     for name in QUERIES:
-        print(f"{name:<14}{results[f'{name}_ms_per_sample']:>30.2f}")
+        print(f"{name:<20}{results[f'{name}_ms_per_sample']:>30.2f}")
     print(f"speedup {results['speedup']:.2f}x")
 
 

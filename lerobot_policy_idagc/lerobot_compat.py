@@ -49,6 +49,17 @@ def keep_keys_through_processors(label_keys) -> None:
         converters._COMPLEMENTARY_KEYS = (*converters._COMPLEMENTARY_KEYS, *missing)
 
 
+def _column(reader, key: str):
+    """`reader.hf_dataset` reduced to `key`, made once per dataset: `select_columns` deep-copies the table's
+    metadata and fingerprints the result, which cost more than the read itself when done per sample."""
+    cache = reader.__dict__.setdefault("_idagc_columns", {})
+    source, column = cache.get(key, (None, None))
+    if source is not reader.hf_dataset:
+        column = reader.hf_dataset.select_columns([key])
+        cache[key] = (reader.hf_dataset, column)
+    return column
+
+
 def query_columns_only(reader, query_indices: dict[str, list[int]]) -> dict[str, torch.Tensor]:
     """`DatasetReader._query_hf_dataset` with the same result, reading only the queried column."""
     result = {}
@@ -57,7 +68,7 @@ def query_columns_only(reader, query_indices: dict[str, list[int]]) -> dict[str,
             continue  # decoded from the video files by the caller
         if reader._absolute_to_relative_idx is not None:
             rows = [reader._absolute_to_relative_idx[index] for index in rows]
-        result[key] = torch.stack(reader.hf_dataset.select_columns([key])[rows][key])
+        result[key] = torch.stack(_column(reader, key)[rows][key])
     return result
 
 
