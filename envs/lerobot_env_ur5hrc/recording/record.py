@@ -35,6 +35,7 @@ from .features import (
     SENSOR_RATE_HZ,
     dataset_features,
 )
+from .image_embedding import batched_image_embedding
 from .interrupts import Interrupted, interrupts_deferred, stop_signals_interrupt
 from .labels import future_labels, sample_stride
 from .manifest import MANIFEST_PATH, EpisodeRecord, RecordingManifest
@@ -273,7 +274,7 @@ def record(config: RecordConfig) -> RecordSummary:
     """Record `config.episodes` kept episodes; the dataset is finalized however this returns or raises
     (SIGTERM and SIGHUP raise KeyboardInterrupt here, as Ctrl-C does)."""
     check_config(config)
-    with stop_signals_interrupt():
+    with stop_signals_interrupt(), batched_image_embedding():
         return _record(config)
 
 
