@@ -164,7 +164,9 @@ def stage_eval(runner: Runner, size: RunSize, out: Path, checkpoint: Path, metho
     """
     results = {}
     episodes = episodes or size.eval_episodes
-    for task in tasks or size.tasks:
+    tasks = tasks or size.tasks
+
+    def evaluate(task: str) -> Path:
         eval_dir = out / "eval" / slug(method) / task
         info_path = eval_dir / "eval_info.json"
         if not info_path.is_file():
@@ -177,6 +179,11 @@ def stage_eval(runner: Runner, size: RunSize, out: Path, checkpoint: Path, metho
                 f"--seed={size.eval_seed}", f"--output_dir={eval_dir}", *policy_flags, *env_flags,
                 *([f"--env.episode_length={size.eval_episode_length}"] if size.eval_episode_length else []),
             ])
+        return info_path
+
+    with ThreadPoolExecutor(max_workers=size.parallel_evals) as pool:
+        info_paths = list(pool.map(evaluate, tasks))
+    for task, info_path in zip(tasks, info_paths, strict=True):
         info = json.loads(info_path.read_text())
         overall = info["overall"]
         results[task] = {"success": overall["pc_success"], "progress": 100.0 * overall["avg_max_reward"],
@@ -758,6 +765,10 @@ def main(argv: list[str] | None = None) -> int:
             curve = stage("curve", stage_curve, runner, size, out, checkpoint, args.device)
             curve += [{"step": size.train_steps, "task": t, "success": r["success"], "episodes": r["episodes"]}
                       for t, r in evaluations[INTENT_METHOD].items()]
+            if args.device == "cpu" and size.train_threads:  # the in-process stages run alone on the cores
+                import torch
+
+                torch.set_num_threads(size.train_threads)
             intent = stage("intent", stage_intent, runner, size, out, root, split, checkpoint, args.device)
             phri = stage("pHRI", stage_phri, runner, size, out, checkpoint, args.device)
             writing = stage("writing", stage_writing, runner, size, out, checkpoints, args.device)

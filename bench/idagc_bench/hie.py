@@ -48,7 +48,7 @@ class HIEPredictor:
                 mode = batch["intent.mode"].reshape(-1) if self.gate_with_label else None
                 futures = self.policy.predict_intent(self.preprocessor(batch), n_samples=self.n_samples, mode=mode)
                 chunks.append(futures.float().cpu().numpy())  # (B, K, T, 6)
-            self._cache = {key: np.concatenate(chunks).transpose(1, 0, 2, 3)}  # (K, N, T, 6)
+            self._cache[key] = np.concatenate(chunks).transpose(1, 0, 2, 3)  # (K, N, T, 6)
         return self._cache[key]
 
     def predict_frames(self, data: IntentSet) -> np.ndarray:

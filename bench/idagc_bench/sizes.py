@@ -75,8 +75,9 @@ class RunSize:
     overrides: dict = field(default_factory=dict)
     intent_epochs: int = 30  # the most an intent predictor trains; it stops once its validation loss stalls
     eval_episode_length: int | None = None  # None: each task's own limit
-    # torch threads of lerobot-train on CPU (None: the caller's OMP_NUM_THREADS, else 1). Tiny models train
-    # fastest on one; the CPU-sized IDAGC updated in 0.30 s on 2 threads vs 0.48 s on 1 (batch 24, idle 2 cores).
+    # torch threads of lerobot-train on CPU, and of the in-process stages after it (None: the caller's
+    # OMP_NUM_THREADS, else 1). Tiny models train fastest on one; the CPU-sized IDAGC updated in 0.30 s on
+    # 2 threads vs 0.48 s on 1 (batch 24, idle 2 cores).
     train_threads: int | None = None
     eval_paper_acting: bool = True  # also evaluate PAPER_ACTING_ROW (three more lerobot-eval runs)
     phri_seeds_per_profile: int = 10  # closed-loop PHRIObstacle episodes per human profile and method
@@ -105,6 +106,9 @@ class RunSize:
     # last checkpoint; those off the curve are deleted when the run ends.
     checkpoint_every: int | None = None
     parallel_runs: int = 1  # training runs side by side on CPU, one thread each
+    # lerobot-eval runs side by side within one training run's evaluation (one thread each): where a
+    # single training runs, its evaluations would otherwise leave a core idle.
+    parallel_evals: int = 1
 
     def __post_init__(self):
         if TRAIN_SEED in self.repeat_seeds or len(set(self.repeat_seeds)) != len(self.repeat_seeds):
@@ -153,7 +157,9 @@ QUICK = RunSize(
     # to 20 / 50 / 60 %, 40 scored 10 / 30 / 30 % (one seed, 10 episodes each: within the noise).
     episodes_per_task=40,
     image_size=64,
-    train_steps=1500,
+    # As many steps as the 15 minutes leave; the small model learns faster at lr 1e-3 than at the paper-sized
+    # 3e-4 (docs/experiments/2026-12-21-quick-recipe.md).
+    train_steps=2000,
     batch_size=16,
     eval_episodes=10,
     video=False,
@@ -163,11 +169,12 @@ QUICK = RunSize(
             dim_model=64, n_layers=2, n_heads=4, dim_feedforward=128, head_hidden_dim=128,
             intent_dim=64, intent_heads=4, intent_past_layers=1, intent_future_layers=1, intent_decoder_layers=1,
             intent_dim_feedforward=128, latent_dim=16, spatial_softmax_keypoints=16,
-            force_spectrogram=False, force_conv_channels=32, optimizer_lr=3e-4,
+            force_spectrogram=False, force_conv_channels=32, optimizer_lr=1e-3,
         ),
     },
-    intent_epochs=15,
+    intent_epochs=6,  # the torch baselines' training is most of the intent stage: a demonstration here
     train_threads=2,  # the one training of the run: 2 threads update the model faster than 1
+    parallel_evals=2,
     curve_checkpoints=1,  # within the 15-minute budget: the last checkpoint only
     eval_paper_acting=False,
     phri_seeds_per_profile=1,
