@@ -54,6 +54,9 @@ class ExtrasConfig:
         default_mode: The mode acted in without a mode head (0 autonomous, 1 remote, 2 physical).
         ema_decay: An exponential moving average of the weights acts (ema.py), because where a short run
             ends depends much on its last minibatch steps; None acts with the trained weights.
+        intent_pretrain_steps: The first optimizer steps train the HIE alone (alpha * KL + beta * recon),
+            then the whole policy trains jointly: the trunk then starts from a Z that already predicts the
+            hand instead of noise.
     """
 
     action_anchor_state_indices: list[int] = field(default_factory=lambda: [7, 8, 9, 10, 11, 12])
@@ -64,6 +67,7 @@ class ExtrasConfig:
     teacher_forced_mode_gating: bool = True
     default_mode: int = keys.MODE_PHYSICAL
     ema_decay: float | None = 0.999
+    intent_pretrain_steps: int = 0
 
 
 @PreTrainedConfig.register_subclass("idagc")
@@ -267,6 +271,9 @@ class IDAGCConfig(PreTrainedConfig):
             if acting.compliance_stiffness <= 0:
                 raise ValueError(f"acting.compliance_stiffness must be positive (N/m), got "
                                  f"{acting.compliance_stiffness}, or pass --policy.acting.compliance_stiffness=null.")
+        if extras.intent_pretrain_steps < 0 or (extras.intent_pretrain_steps and not self.use_intent):
+            raise ValueError(f"extras.intent_pretrain_steps must be >= 0 and needs use_intent=true, got "
+                             f"{extras.intent_pretrain_steps}: pass --policy.extras.intent_pretrain_steps=0.")
         if extras.ema_decay is not None and not 0 < extras.ema_decay < 1:
             raise ValueError(f"extras.ema_decay must lie in (0, 1), got {extras.ema_decay}, or pass "
                              "--policy.extras.ema_decay=null.")

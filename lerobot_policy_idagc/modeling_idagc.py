@@ -43,6 +43,8 @@ class IDAGCPolicy(PreTrainedPolicy):
         decay = config.extras.ema_decay
         self.weight_average = WeightAverage(self.network, decay) if decay is not None else None
         self.acting = Acting(config)
+        if config.extras.intent_pretrain_steps:  # saved, so --resume knows whether the HIE phase is over
+            self.register_buffer("optimizer_steps", torch.zeros((), dtype=torch.long))
         self._warned: set[str] = set()
         self.ensembler = (TemporalEnsembler(config.temporal_ensemble_coeff, config.chunk_size)
                           if config.temporal_ensemble_coeff is not None else None)
@@ -71,6 +73,8 @@ class IDAGCPolicy(PreTrainedPolicy):
         """Called by lerobot-train after every optimizer step: the weight average follows the weights."""
         if self.weight_average is not None:
             self.weight_average.update(self.network)
+        if self.config.extras.intent_pretrain_steps:
+            self.optimizer_steps += 1
 
     @property
     def acting_network(self) -> IDAGCNetwork:
@@ -121,8 +125,10 @@ class IDAGCPolicy(PreTrainedPolicy):
         target = self.network.head_units(batch[ACTION], batch)
         sq = F.mse_loss(out.head_actions, target, reduction="none").mean(-1)  # (B, chunk)
         bc = (sq * valid).sum(1) / valid.sum(1).clamp_min(1)
-        per_sample = cfg.gamma * bc
         info = {"bc": bc.mean().item()}
+        pretraining = bool(cfg.extras.intent_pretrain_steps and self.training
+                           and self.optimizer_steps < cfg.extras.intent_pretrain_steps)
+        per_sample = torch.zeros_like(bc) if pretraining else cfg.gamma * bc
 
         if out.intent is not None and out.intent.posterior is not None:
             kl = out.intent.posterior.kl_to(out.intent.prior)  # (B,)
@@ -133,7 +139,7 @@ class IDAGCPolicy(PreTrainedPolicy):
 
         if out.mode_logits is not None and mode is not None:
             ce = F.cross_entropy(out.mode_logits, mode, reduction="none")
-            per_sample = per_sample + cfg.mode_weight * ce
+            per_sample = per_sample + (0.0 if pretraining else cfg.mode_weight) * ce
             info.update(mode_ce=ce.mean().item(),
                         mode_acc=(out.mode_logits.argmax(-1) == mode).float().mean().item())
 
