@@ -70,7 +70,8 @@ class IDAGCPolicy(PreTrainedPolicy):
         return [p for p in self.parameters() if p.requires_grad]
 
     def update(self) -> None:
-        """Called by lerobot-train after every optimizer step: the weight average follows the weights."""
+        """Called by lerobot-train after every optimizer step: the weight average follows the weights, and
+        the step count that ends the HIE's pre-training advances."""
         if self.weight_average is not None:
             self.weight_average.update(self.network)
         if self.config.extras.intent_pretrain_steps:

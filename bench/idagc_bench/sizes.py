@@ -153,8 +153,7 @@ class RunSize:
 QUICK = RunSize(
     name="quick",
     methods=("IDAGC",),  # the whole story within README's 15-minute budget; comparisons from --size cpu up
-    # Recording is cheap (about an episode a second): 12 -> 30 episodes per task took success from 0 / 30 / 0
-    # to 20 / 50 / 60 %, 40 scored 10 / 30 / 30 % (one seed, 10 episodes each: within the noise).
+    # Recording is cheap and more episodes lifted every task (docs/experiments/2026-12-18-quick-size.md).
     episodes_per_task=40,
     image_size=64,
     # As many steps as the 15 minutes leave; the small model learns faster at lr 1e-3 than at the paper-sized
