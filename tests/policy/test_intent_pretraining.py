@@ -33,8 +33,9 @@ def test_the_hie_trains_alone_first_then_everything(synthetic_dataset_root, buil
     before = head.detach().clone()
     for _ in range(2):
         info, loss = _step(policy, optimizer, batch)
-        # Per-sample KL is clamped before the mean, so the batch's loss is at least the clamped mean KL.
-        assert info["bc"] > 0 and loss < info["bc"] + _intent_loss(policy, info)
+        # The HIE's loss alone: at least alpha * max(mean KL, free bits) + beta * recon (the clamp is per
+        # sample, so its mean can only be larger), and below that plus the behaviour cloning left out.
+        assert info["bc"] > 0 and _intent_loss(policy, info) - 1e-5 <= loss < info["bc"] + _intent_loss(policy, info)
     assert torch.equal(head, before)  # the action head got no gradient while the HIE pre-trained
     info, loss = _step(policy, optimizer, batch)
     assert not torch.equal(head, before)

@@ -23,6 +23,7 @@ from lerobot.datasets.lerobot_dataset import LeRobotDataset
 from lerobot.utils.constants import DEFAULT_FEATURES
 
 from .card import write_dataset_card
+from .image_embedding import batched_image_embedding
 from .interrupts import Interrupted, stop_signals_interrupt
 from .manifest import MANIFEST_PATH, RecordingManifest
 
@@ -50,11 +51,12 @@ def copy_episodes(source: LeRobotDataset, episodes: list[int], out: Path, repo_i
     try:
         target = LeRobotDataset.create(repo_id, source.meta.fps, features, root=out,
                                        robot_type=source.meta.robot_type, use_videos=bool(source.meta.video_keys))
-        for episode in episodes:
-            meta = source.meta.episodes[episode]
-            for index in range(meta["dataset_from_index"], meta["dataset_to_index"]):
-                target.add_frame(_frame(source[index], features))
-            target.save_episode(parallel_encoding=False)
+        with batched_image_embedding():
+            for episode in episodes:
+                meta = source.meta.episodes[episode]
+                for index in range(meta["dataset_from_index"], meta["dataset_to_index"]):
+                    target.add_frame(_frame(source[index], features))
+                target.save_episode(parallel_encoding=False)
         target.finalize()
         if (Path(source.root) / MANIFEST_PATH).is_file():
             manifest = RecordingManifest.read(source.root)

@@ -25,8 +25,7 @@ def batched_image_embedding():
     try:
         from lerobot.datasets import dataset_writer
     except ImportError:
-        yield
-        return
+        dataset_writer = None
     original = getattr(dataset_writer, "embed_images", None)
     if original is None:
         yield
