@@ -1,5 +1,5 @@
 """What the cameras may and may not see: the obstacle never, the slots only once the arm is guided there,
-PHRIObstacle's goal marker always."""
+PHRIObstacle's goal marker and WritingAssist's marker holder always, clear of the front view's border."""
 
 import mujoco
 import numpy as np
@@ -54,6 +54,16 @@ def test_phri_goal_marker_stands_at_b_in_the_front_view(make_env):
         assert abs(sim.data.geom_xpos[post, 2] - sim.model.geom_size[post, 1]) < 1e-9  # its foot on the table
         front, front_without = render_both(env)[0], render_without(env, "goal_marker")[0]
         assert np.abs(front.astype(int) - front_without).sum() > 0
+
+
+def test_writing_marker_holder_stands_clear_of_the_front_view_border(make_env):
+    env = make_env("WritingAssist", render_cameras=True, image_size=64)
+    for seed in range(10):  # both sides of the table
+        env.reset(seed=seed)
+        front, front_without = render_both(env)[0], render_without(env, "marker_holder")[0]
+        columns = np.flatnonzero(np.abs(front.astype(int) - front_without).sum(axis=(0, 2)))
+        assert columns.size, seed
+        assert columns.min() >= 12 and columns.max() <= 63 - 12, (seed, columns)
 
 
 def test_goal_marker_is_off_the_table_in_the_other_tasks(make_env):

@@ -45,6 +45,9 @@ MARKER_OUT_HEIGHT = 0.05  # m, tip height at which the marker is out of the hold
 HANDOFF_RADIUS = 0.04  # m, EE handle to the waiting hand
 HANDOFF_STEPS = 3  # env steps the handle must stay at the hand before the human takes it
 WRONG_START_PROBABILITY = 0.25  # on top of the profile's disagreement
+# |y| of the slot: where the objects of the other tasks lie, away from the front view's border (where a 64 px
+# image leaves a few pixels of the marker), and clear of the sheet on the other side.
+SLOT_OFFSET = (0.13, 0.19)
 SLOT_RADIUS = 0.01  # m, tip to slot centre (xy) for the marker to be in its slot
 UPRIGHT_COS = np.cos(np.radians(10.0))  # the standing marker's axis within 10 deg of vertical
 AT_REST_SPEED = 0.02  # m/s
@@ -67,7 +70,7 @@ class WritingAssist(Task):
         human = ScriptedHuman(profile, rng, HAND_REST + np.array([0.0, rng.uniform(-0.2, 0.2), 0.0]))
         self.start_arm(sim, rng, random_start_tcp(rng), human)
         side = rng.choice([-1.0, 1.0])
-        self.slot = np.array([rng.uniform(0.40, 0.48), side * rng.uniform(0.20, 0.28), 0.0])
+        self.slot = np.array([rng.uniform(0.40, 0.48), side * rng.uniform(*SLOT_OFFSET), 0.0])
         self.sheet = np.array([rng.uniform(0.56, 0.62), -side * rng.uniform(0.0, 0.08), 0.0])
         sim.place_mocap("marker_holder", self.slot)
         sim.place_mocap("writing_sheet", self.sheet)
