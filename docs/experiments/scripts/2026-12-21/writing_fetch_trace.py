@@ -25,6 +25,6 @@ for s in range(n):
         errs.append(np.linalg.norm(a[:3]-ea[:3]))
         if t%10==0: log.append(f"t{t} d={d:.3f} tcp={np.round(u.sim.ee_pos,3)} pa={np.round(a[:3],3)} ea={np.round(ea[:3],3)} g={a[6]:.2f}/{ea[6]:.0f} m={m}")
         obs,_,term,trunc,info = env.step(a)
-        if u._task.phase!="fetch" or term or trunc: break
-    print(f"seed {s}: marker {np.round(grasp,3)} sheet {np.round(u._task.sheet,3)} min d {mind:.3f} phase {u._task.phase} held {u.sim.held_object} modes {np.bincount([x for x in modes if x is not None],minlength=3)} mean|pa-ea| {np.mean(errs):.3f}")
+        if u.task_rules.phase!="fetch" or term or trunc: break
+    print(f"seed {s}: marker {np.round(grasp,3)} sheet {np.round(u.task_rules.sheet,3)} min d {mind:.3f} phase {u.task_rules.phase} held {u.sim.held_object} modes {np.bincount([x for x in modes if x is not None],minlength=3)} mean|pa-ea| {np.mean(errs):.3f}")
     print("  "+"\n  ".join(log))
