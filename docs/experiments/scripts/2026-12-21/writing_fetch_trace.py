@@ -6,7 +6,7 @@ set-points, the gripper command and the predicted mode; per episode the closest 
 import sys, numpy as np, gymnasium as gym, torch
 torch.set_num_threads(1)
 import lerobot_env_ur5hrc
-from lerobot_env_ur5hrc.experts import make_expert
+from lerobot_env_ur5hrc.experts import WritingAssistExpert, make_expert
 from lerobot_env_ur5hrc.sim import MARKER, MARKER_HALF_LENGTH
 from idagc_bench.policy_runner import PolicyRunner
 ck = sys.argv[1]; n = int(sys.argv[2]) if len(sys.argv)>2 else 6
@@ -20,7 +20,7 @@ for s in range(n):
         ea = ex(obs)
         a, m = r.act(obs, u.task, with_mode=True)
         modes.append(m)
-        grasp = u.sim.object_pos(MARKER)+np.array([0,0,MARKER_HALF_LENGTH-0.02])
+        grasp = u.sim.object_pos(MARKER)+np.array([0,0,MARKER_HALF_LENGTH-WritingAssistExpert.GRASP_BELOW_TOP])
         d = np.linalg.norm(u.sim.ee_pos-grasp); mind=min(mind,d)
         errs.append(np.linalg.norm(a[:3]-ea[:3]))
         if t%10==0: log.append(f"t{t} d={d:.3f} tcp={np.round(u.sim.ee_pos,3)} pa={np.round(a[:3],3)} ea={np.round(ea[:3],3)} g={a[6]:.2f}/{ea[6]:.0f} m={m}")

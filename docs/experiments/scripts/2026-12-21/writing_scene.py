@@ -14,6 +14,7 @@ import lerobot_env_ur5hrc
 from idagc_bench import cli
 from idagc_bench.runner import Runner
 from idagc_bench.sizes import METHODS, QUICK, SETTLE_STEPS, WRITING, slug
+from lerobot_env_ur5hrc.tasks.writing_assist import WritingAssist
 
 out, seed = Path(sys.argv[1]), int(sys.argv[2])
 steps = [int(a.split("=", 1)[1]) for a in sys.argv[3:] if a.startswith("--steps=")]
@@ -30,7 +31,8 @@ method = f"IDAGC seed {seed}"
 results = cli.stage_eval(runner, size, out, checkpoint, method, "cpu")
 info = json.loads((out / "eval" / slug(method) / WRITING / "eval_info.json").read_text())
 max_rewards = info["per_task"][0]["metrics"]["max_rewards"]
-grasped = 100.0 * sum(r >= 0.25 for r in max_rewards) / len(max_rewards)
+first_stage = 1 / len(WritingAssist.stages)  # the env's reward is the share of stages reached
+grasped = 100.0 * sum(r >= first_stage for r in max_rewards) / len(max_rewards)
 print("RESULT", lerobot_env_ur5hrc.__file__, seed, size.train_steps, extra_flags, json.dumps(
     {"success": results[WRITING]["success"], "progress": results[WRITING]["progress"], "marker_out": grasped}),
     flush=True)
