@@ -8,6 +8,7 @@ import pytest
 
 from lerobot_env_ur5hrc import PROFILES
 from lerobot_env_ur5hrc.tasks.base import Q_SEED
+from lerobot_env_ur5hrc.tasks.phri_obstacle import CLEARANCE
 
 IMAGE_SIZE = 64
 MARGIN_PX = 12  # the marker's centre at least this far from every border of the 64 px front image
@@ -83,9 +84,8 @@ def test_wrist_camera_sees_the_marker_with_the_tcp_at_the_goal(make_env):
             assert marker_pixels(env, "wrist").sum() > 10, (seed, offset)
 
 
-def test_obstacle_stays_between_a_and_b_and_clear_of_the_arm_at_both_ends(make_env):
-    env = make_env("PHRIObstacle")
-    sim = env.unwrapped.sim
+def arm_clearance(sim, obstacle: str) -> float:
+    """The shortest distance (m) from any geom of the arm (link1 and below) to the obstacle geom."""
     model, data = sim.model, sim.data
     link1 = model.body("link1").id
 
@@ -96,15 +96,38 @@ def test_obstacle_stays_between_a_and_b_and_clear_of_the_arm_at_both_ends(make_e
             body = model.body_parentid[body]
         return False
 
-    arm = [g for g in range(model.ngeom) if in_arm(model.geom_bodyid[g])]
-    fromto = np.zeros(6)
+    target, fromto = model.geom(obstacle).id, np.zeros(6)
+    return min(mujoco.mj_geomDistance(model, data, g, target, 0.5, fromto)
+               for g in range(model.ngeom) if in_arm(model.geom_bodyid[g]))
+
+
+def test_obstacle_stays_between_a_and_b_and_clear_of_the_arm_at_both_ends(make_env):
+    env = make_env("PHRIObstacle")
+    sim = env.unwrapped.sim
     for seed in range(20):
         env.reset(seed=seed)
         rules = env.unwrapped.task_rules
         along = (rules.obstacle_centre - rules.start) @ rules.direction
         assert 0 < along < np.linalg.norm(rules.target - rules.start)
-        obstacle = model.geom(f"obstacle_{rules.kind}").id
         for tcp in (rules.start, rules.target):
             place_tcp(sim, tcp)
-            clearance = min(mujoco.mj_geomDistance(model, data, g, obstacle, 0.5, fromto) for g in arm)
-            assert clearance > 0.01, (seed, rules.kind, tcp)
+            assert arm_clearance(sim, f"obstacle_{rules.kind}") > 0.01, (seed, rules.kind, tcp)
+
+
+def test_the_human_lets_go_where_the_gripper_clears_the_obstacle_at_the_path_height(make_env):
+    """The human lets go at its last via point and the robot heads on for B at the path's height: from
+    there the gripper clears the box the physics collides with by the detour's clearance. (A box twice as
+    long along the path as the human's script assumed put the fingers 1.5 cm inside it.)"""
+    env = make_env("PHRIObstacle")
+    sim = env.unwrapped.sim
+    kinds = set()
+    for seed in range(20):
+        env.reset(seed=seed)
+        rules = env.unwrapped.task_rules
+        release = rules.via[-1].copy()
+        release[2] = rules.start[2]
+        place_tcp(sim, release)
+        clearance = arm_clearance(sim, f"obstacle_{rules.kind}")
+        assert clearance > CLEARANCE - 0.01, (seed, rules.kind, clearance)
+        kinds.add(rules.kind)
+    assert kinds == {"low", "high"}

@@ -190,12 +190,13 @@
       <geom class="visual" type="box" size="0.07 0.09 0.0005" pos="0 0 0.0005" rgba="0.97 0.97 0.94 1"/>
     </body>
 
-    <!-- Obstacles the policy cannot see (group 3, hidden by the renderer). Mocap: static, placed per episode -->
+    <!-- Obstacles the policy cannot see (group 3, hidden by the renderer). Mocap: static, placed per episode.
+         Half sizes x (across the path), y (along it), z; the PHRIObstacle task reads them from here -->
     <body name="obstacle_low" mocap="true" pos="3 -1.5 -0.5">
-      <geom name="obstacle_low" class="obstacle" type="box" size="0.06 0.10 0.11"/>
+      <geom name="obstacle_low" class="obstacle" type="box" size="0.10 0.05 0.11"/>
     </body>
     <body name="obstacle_high" mocap="true" pos="3 -2 -0.5">
-      <geom name="obstacle_high" class="obstacle" type="box" size="0.05 0.06 0.25"/>
+      <geom name="obstacle_high" class="obstacle" type="box" size="0.05 0.05 0.25"/>
     </body>
 
     <!-- The scripted human's hand: visible, never collides -->

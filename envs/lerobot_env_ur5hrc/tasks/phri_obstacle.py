@@ -18,8 +18,6 @@ from ..human import HumanProfile, ScriptedHuman
 from ..sim import UR5Sim
 from .base import HAND_REST, HANDLE_ABOVE_TCP, MODE_AUTONOMOUS, MODE_PHYSICAL, Task
 
-LOW_HALF_SIZE = np.array([0.10, 0.05, 0.11])  # matches obstacle_low in the MJCF
-HIGH_HALF_SIZE = np.array([0.05, 0.05, 0.25])  # obstacle_high
 GRIPPER_HALF_LENGTH = 0.055  # gripper extent along the path (tool y)
 GRIPPER_HALF_WIDTH = 0.03  # across the path (tool x)
 CLEARANCE = 0.035
@@ -49,30 +47,33 @@ class PHRIObstacle(Task):
         self.target = np.array([x, sign * rng.uniform(*GOAL_OFFSET), z])
         self.direction = (self.target - self.start) / np.linalg.norm(self.target - self.start)
         self.kind = str(rng.choice(["low", "high"]))
+        used = f"obstacle_{self.kind}"  # the other one stays parked off the table
+        # The box's half sizes (x across the path, y along it, z) from the scene itself, so the human's
+        # detour always clears the box the physics collides with.
+        half = sim.model.geom_size[sim.model.geom(used).id].copy()
         centre = self.start + rng.uniform(*OBSTACLE_AT) * (self.target - self.start)
         centre[0] += rng.uniform(-0.02, 0.02)
         self.obstacle_centre = centre
 
-        entry = centre - self.direction * (LOW_HALF_SIZE[1] + GRIPPER_HALF_LENGTH + CLEARANCE)
-        exit_ = centre + self.direction * (LOW_HALF_SIZE[1] + GRIPPER_HALF_LENGTH + CLEARANCE)
+        entry = centre - self.direction * (half[1] + GRIPPER_HALF_LENGTH + CLEARANCE)
+        exit_ = centre + self.direction * (half[1] + GRIPPER_HALF_LENGTH + CLEARANCE)
         if self.kind == "low":
             top = z + rng.uniform(-0.005, 0.04)
-            obstacle_pos = np.array([centre[0], centre[1], top - LOW_HALF_SIZE[2]])
+            obstacle_pos = np.array([centre[0], centre[1], top - half[2]])
             lift = np.array([0.0, 0.0, top - z + 0.06])
             self.via = [entry + lift, exit_ + lift]
         else:
             # Its top stays below the forearm, which reaches over it while the TCP is at the path's +y end
             # (the arm's links lie on the TCP's -y side, where the pillar stands then).
             top = rng.uniform(*PILLAR_TOP)
-            obstacle_pos = np.array([centre[0], centre[1], top - HIGH_HALF_SIZE[2]])
-            side = np.array([-(HIGH_HALF_SIZE[0] + GRIPPER_HALF_WIDTH + 0.06), 0.0, 0.0])
+            obstacle_pos = np.array([centre[0], centre[1], top - half[2]])
+            side = np.array([-(half[0] + GRIPPER_HALF_WIDTH + 0.06), 0.0, 0.0])
             self.via = [entry + side, exit_ + side]
 
         offset = np.array([0.0, 0.0, HANDLE_ABOVE_TCP])
         human = ScriptedHuman(profile, rng, self.start + offset)
         self.start_arm(sim, rng, self.start, human)
-        used = "obstacle_low" if self.kind == "low" else "obstacle_high"
-        sim.place_mocap(used, obstacle_pos)  # the other one stays parked off the table
+        sim.place_mocap(used, obstacle_pos)
         sim.place_goal_marker(self.target)  # B is marked in the scene: the robot finishes to it alone
         self.layout_objects(sim, rng)  # decoration: they sit below the path
         sim.settle()
@@ -86,7 +87,7 @@ class PHRIObstacle(Task):
             human.move_to(self.target + offset)
         # The human notices the obstacle early enough to react (its delay at peak speed) and still turn.
         peak_speed = 1.875 * profile.speed
-        self.notice_distance = LOW_HALF_SIZE[1] + GRIPPER_HALF_LENGTH + CLEARANCE + 0.06 + profile.reaction_delay * peak_speed
+        self.notice_distance = half[1] + GRIPPER_HALF_LENGTH + CLEARANCE + 0.06 + profile.reaction_delay * peak_speed
         self.noticed = False
         self.released = False
         self.mode = MODE_PHYSICAL
