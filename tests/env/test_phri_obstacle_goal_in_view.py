@@ -117,7 +117,7 @@ def test_obstacle_stays_between_a_and_b_and_clear_of_the_arm_at_both_ends(make_e
 def test_the_human_lets_go_where_the_gripper_clears_the_obstacle_at_the_path_height(make_env):
     """The human lets go at its last via point and the robot heads on for B at the path's height: from
     there the gripper clears the box the physics collides with by the detour's clearance. (A box twice as
-    long along the path as the human's script assumed put the fingers 1.5 cm inside it.)"""
+    long along the path as the human's script assumed left the fingers 1.7 cm from it, not 3.5.)"""
     env = make_env("PHRIObstacle")
     sim = env.unwrapped.sim
     kinds = set()
