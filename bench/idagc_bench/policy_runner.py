@@ -82,17 +82,21 @@ class PolicyRunner:
     def act(self, observation: dict, task: str, with_mode: bool = False) -> tuple[np.ndarray, int | None]:
         """The (7,) action and, `with_mode` and a mode head given, the mode it predicts (0 autonomous, 1 remote,
         2 physical; None otherwise): one more encoder pass, so only on request."""
+        batch = self.policy_batch(observation, task)
+        mode = int(self.policy.predict_mode(batch)[0]) if with_mode and self.has_mode_head else None
+        action = self.postprocessor(self.policy.select_action(batch))
+        action = self.env_postprocessor({"action": action})["action"]
+        return action.to("cpu").numpy()[0], mode
+
+    def policy_batch(self, observation: dict, task: str) -> dict:
+        """One env observation and its task -> the preprocessed batch of one the policy reads."""
         missing = [k for k in self.config.input_features if k not in self._expected_keys(observation)]
         if missing:
             raise ValueError(f"the policy needs {missing}, the observation has keys {sorted(observation)} "
                              "(make the env with render_cameras=True and the policy's image_size?)")
         batch = preprocess_observation(_as_batch_of_one(observation))
         batch["task"] = [task]
-        batch = self.preprocessor(self.env_preprocessor(batch))
-        mode = int(self.policy.predict_mode(batch)[0]) if with_mode and self.has_mode_head else None
-        action = self.postprocessor(self.policy.select_action(batch))
-        action = self.env_postprocessor({"action": action})["action"]
-        return action.to("cpu").numpy()[0], mode
+        return self.preprocessor(self.env_preprocessor(batch))
 
     @staticmethod
     def _expected_keys(observation: dict) -> set[str]:

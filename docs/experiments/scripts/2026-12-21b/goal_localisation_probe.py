@@ -5,41 +5,29 @@ feature-map sizes: the policy's (stem with max-pool: 8 x 8 at 64 px) and one wit
 
     python goal_localisation_probe.py OUT STEPS   # OUT: the report's --out (data/, split.json)
 """
-import json
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
 import torch
-from lerobot.datasets.lerobot_dataset import LeRobotDataset
 from torch import nn
 
+from goal_frames import goal_frames
 from lerobot_policy_idagc.encoders.vision import FiLMResNetEncoder
 
 torch.set_num_threads(1)
 out, steps = Path(sys.argv[1]), int(sys.argv[2])
-data = LeRobotDataset("local/ur5hrc_report", root=out / "data")
-split = json.loads((out / "split.json").read_text())
-episodes, tasks = data.meta.episodes, data.meta.tasks
-phri_task = {i for t, i in zip(tasks.index, tasks["task_index"]) if t.startswith("move with me to the magenta goal")}
+data, split = goal_frames(out)
 
 
-def frames(episode_ids):
-    images, goals = [], []
-    for e in episode_ids:
-        start, end = int(episodes[e]["dataset_from_index"]), int(episodes[e]["dataset_to_index"])
-        if int(data.hf_dataset[start]["task_index"]) not in phri_task:
-            continue
-        b = np.asarray(data.hf_dataset[end - 1]["observation.state"])[7:10]
-        for i in range(start, end):
-            images.append(data[i]["observation.images.front"])
-            goals.append(b)
-    return torch.stack(images), torch.tensor(np.array(goals), dtype=torch.float32)
+def front_views(index, goal):
+    return (torch.stack([data[i]["observation.images.front"] for i in index]),
+            torch.tensor(goal, dtype=torch.float32))
 
 
-train_x, train_b = frames(split["train_episodes"])
-test_x, test_b = frames(split["test_episodes"] + split["held_out_episodes"])
+train_x, train_b = front_views(*split["train"])
+test_x, test_b = front_views(*split["test"])
 mu, sd = train_b.mean(0), train_b.std(0)
 print(f"{len(train_x)} train / {len(test_x)} test frames; the mean B's error "
       f"{(100 * (test_b - mu).abs().mean(0)).numpy().round(1)} cm (x, y, z)", flush=True)

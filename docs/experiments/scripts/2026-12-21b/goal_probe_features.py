@@ -6,16 +6,15 @@ held-out-profile episodes.
 
 --untrained: the checkpoint's architecture with freshly initialised weights (torch seed 0), for comparison.
 """
-import json
 import sys
 from pathlib import Path
 
 import numpy as np
 import torch
-from lerobot.datasets.lerobot_dataset import LeRobotDataset
 from lerobot.processor import PolicyProcessorPipeline
 from torch.utils.data import DataLoader, Subset
 
+from goal_frames import goal_frames
 from lerobot_policy_idagc.modeling_idagc import IDAGCPolicy
 
 torch.set_num_threads(1)
@@ -25,23 +24,7 @@ if "--untrained" in sys.argv:
     torch.manual_seed(0)
     policy = IDAGCPolicy(policy.config).eval()
 pre = PolicyProcessorPipeline.from_pretrained(checkpoint, config_filename="policy_preprocessor.json")
-data = LeRobotDataset("local/ur5hrc_report", root=out / "data")
-split = json.loads((out / "split.json").read_text())
-episodes = data.meta.episodes
-tasks = data.meta.tasks
-phri_task = [i for t, i in zip(tasks.index, tasks["task_index"]) if t.startswith("move with me to the magenta goal")]
-
-
-def frames(episode_ids):
-    index, goal = [], []
-    for e in episode_ids:
-        start, end = int(episodes[e]["dataset_from_index"]), int(episodes[e]["dataset_to_index"])
-        if int(data.hf_dataset[start]["task_index"]) not in phri_task:
-            continue
-        b = np.asarray(data.hf_dataset[end - 1]["observation.state"])[7:10]
-        index += list(range(start, end))
-        goal += [b] * (end - start)
-    return index, np.array(goal)
+data, split = goal_frames(out)
 
 
 @torch.no_grad()
@@ -62,8 +45,7 @@ def ridge(x, y, lam=1e-2):
     return lambda z: np.c_[(z - mu) / sd, np.ones(len(z))] @ w
 
 
-train_i, train_b = frames(split["train_episodes"])
-test_i, test_b = frames(split["test_episodes"] + split["held_out_episodes"])
+(train_i, train_b), (test_i, test_b) = split["train"], split["test"]
 print(f"{len(train_i)} train frames, {len(test_i)} test frames")
 tr, te = tokens(train_i), tokens(test_i)
 print(f"the mean B: error {(100 * np.abs(test_b - train_b.mean(0)).mean(0)).round(1)} cm (x, y, z)")

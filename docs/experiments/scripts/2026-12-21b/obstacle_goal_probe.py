@@ -8,10 +8,9 @@ import sys
 import gymnasium as gym
 import numpy as np
 import torch
-from lerobot.envs.utils import preprocess_observation
 
 import lerobot_env_ur5hrc  # noqa: F401  (registers the gym ids)
-from idagc_bench.policy_runner import PolicyRunner, _as_batch_of_one
+from idagc_bench.policy_runner import PolicyRunner
 
 torch.set_num_threads(1)
 runner, episodes = PolicyRunner(sys.argv[1]), int(sys.argv[2])
@@ -25,10 +24,7 @@ for seed in range(100000, 100000 + episodes):
     sign, released_at, row = np.sign(rules.target[1]), None, []
     for step in range(env.spec.max_episode_steps):
         if released_at is not None and step - released_at in AFTER:
-            batch = preprocess_observation(_as_batch_of_one(obs))
-            batch["task"] = [u.task]
-            batch = runner.preprocessor(runner.env_preprocessor(batch))
-            chunk = runner.policy.predict_action_chunk(batch)
+            chunk = runner.policy.predict_action_chunk(runner.policy_batch(obs, u.task))
             end = runner.postprocessor(chunk[:, -1]).cpu().numpy()[0, :3]
             err = 100 * (end - rules.target) * [1, sign, 1]
             errors[step - released_at].append(np.linalg.norm(err))
