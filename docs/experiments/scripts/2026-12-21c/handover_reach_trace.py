@@ -20,7 +20,7 @@ for seed in range(100000, 100000 + episodes):
     obs, _ = env.reset(seed=seed)
     u = env.unwrapped
     task, sim = u.task_rules, u.sim
-    names = [n for n in sim.object_names]
+    names = list(sim.object_names)
     runner.reset()
     closest, modes, nearest_object = np.inf, Counter(), Counter()
     for step in range(env.spec.max_episode_steps):
