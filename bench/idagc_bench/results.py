@@ -38,18 +38,23 @@ def commit() -> str:
         return "unknown"
 
 
-def bootstrap_interval(per_seed: list[list[int]], resamples: int = BOOTSTRAP_RESAMPLES, seed: int = 0) -> list[float]:
-    """95 % interval of the success rate (%) over training seeds and episodes: resample the seeds, then the
+def bootstrap_means(per_seed: list[list[int]], resamples: int = BOOTSTRAP_RESAMPLES, seed: int = 0) -> np.ndarray:
+    """(resamples,) success rates (0-1) over training seeds and episodes: resample the seeds, then the
     episodes within each drawn seed, so both the run-to-run and the episode-to-episode spread count."""
     rng = np.random.default_rng(seed)
     episodes = [np.asarray(e, dtype=float) for e in per_seed if len(e)]
     if not episodes:
-        return [float("nan"), float("nan")]
+        return np.full(resamples, np.nan)
     means = np.empty(resamples)
     for i in range(resamples):
         drawn = rng.integers(len(episodes), size=len(episodes))
         means[i] = np.mean([rng.choice(episodes[d], size=len(episodes[d])).mean() for d in drawn])
-    low, high = np.percentile(means, [2.5, 97.5]) * 100
+    return means
+
+
+def bootstrap_interval(per_seed: list[list[int]], resamples: int = BOOTSTRAP_RESAMPLES, seed: int = 0) -> list[float]:
+    """95 % interval of the success rate (%) from `bootstrap_means`."""
+    low, high = np.percentile(bootstrap_means(per_seed, resamples, seed), [2.5, 97.5]) * 100
     return [float(low), float(high)]
 
 

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from idagc_bench.results import bootstrap_interval
+from idagc_bench.results import bootstrap_interval, bootstrap_means
 
 TASKS = ("PHRIObstacle-v0", "RemoteHandover-v0", "GuidedPlace-v0", "WritingAssist-v0")
 ROWS = {"": ("idagc", "idagc_seed_1001", "idagc_seed_1002"),
@@ -23,14 +23,9 @@ def episodes(out: Path, run: str, task: str) -> list[float] | None:
     return [float(s) for s in json.loads(info.read_text())["per_task"][0]["metrics"]["successes"]]
 
 
-def draw(per_seed: list[np.ndarray], rng: np.random.Generator) -> float:
-    picked = rng.integers(len(per_seed), size=len(per_seed))
-    return float(np.mean([rng.choice(per_seed[i], size=len(per_seed[i])).mean() for i in picked]))
-
-
-def difference_interval(a: list[np.ndarray], b: list[np.ndarray], resamples: int = 10000) -> list[float]:
-    rng = np.random.default_rng(0)
-    diffs = [draw(b, rng) - draw(a, rng) for _ in range(resamples)]
+def difference_interval(a: list[np.ndarray], b: list[np.ndarray]) -> list[float]:
+    """95 % interval (points) of B - A, the two arms resampled independently."""
+    diffs = bootstrap_means([list(e) for e in b], seed=1) - bootstrap_means([list(e) for e in a], seed=0)
     return [float(x) for x in np.percentile(diffs, [2.5, 97.5]) * 100]
 
 
