@@ -57,6 +57,10 @@ class ExtrasConfig:
         intent_pretrain_steps: The first optimizer steps train the HIE alone (alpha * KL + beta * recon),
             then the whole policy trains jointly: the trunk then starts from a Z that already predicts the
             hand instead of noise.
+        goal_weight: Weight of an auxiliary loss: the view tokens alone predict where the phase takes the
+            TCP (`intent.goal`, relative to the EE), because behaviour cloning alone left the views as blind
+            to a marked goal as an untrained encoder's. 0 builds no goal head (BAKU; actions without
+            x, y, z anchors, as LIBERO's deltas).
     """
 
     action_anchor_state_indices: list[int] = field(default_factory=lambda: [7, 8, 9, 10, 11, 12])
@@ -68,6 +72,7 @@ class ExtrasConfig:
     default_mode: int = keys.MODE_PHYSICAL
     ema_decay: float | None = 0.999
     intent_pretrain_steps: int = 0
+    goal_weight: float = 1.0
 
 
 @PreTrainedConfig.register_subclass("idagc")
@@ -271,6 +276,10 @@ class IDAGCConfig(PreTrainedConfig):
             if acting.compliance_stiffness <= 0:
                 raise ValueError(f"acting.compliance_stiffness must be positive (N/m), got "
                                  f"{acting.compliance_stiffness}, or pass --policy.acting.compliance_stiffness=null.")
+        if not (math.isfinite(extras.goal_weight) and extras.goal_weight >= 0) or (
+                extras.goal_weight and len(extras.action_anchor_state_indices) < 3):
+            raise ValueError(f"extras.goal_weight must be >= 0 and needs the x, y, z action anchors, got "
+                             f"{extras.goal_weight}: pass --policy.extras.goal_weight=0.")
         if extras.intent_pretrain_steps < 0 or (extras.intent_pretrain_steps and not self.use_intent):
             raise ValueError(f"extras.intent_pretrain_steps must be >= 0 and needs use_intent=true, got "
                              f"{extras.intent_pretrain_steps}: pass --policy.extras.intent_pretrain_steps=0.")

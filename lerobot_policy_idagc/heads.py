@@ -1,4 +1,4 @@
-"""Output heads: the MLP action head (BAKU), and the token head of the mode classifier."""
+"""Output heads: the MLP action head (BAKU), and the token head of the mode classifier and the auxiliary goal."""
 
 from torch import Tensor, nn
 
@@ -17,10 +17,10 @@ class ActionHead(nn.Module):
 
 
 class TokenHead(nn.Module):
-    """Encoder tokens (B, N, D) -> MLP -> (B, out_dim): the mode logits.
+    """Encoder tokens (B, N, D) -> MLP -> (B, out_dim): the mode logits, or the auxiliary goal.
 
-    It reads the encoder tokens, not the trunk output: the mode decision gates the intent encoder whose
-    latent Z is itself a trunk input.
+    Both read the encoder tokens, not the trunk output: the mode decision gates the intent encoder whose
+    latent Z is itself a trunk input, and the goal loss must reach the vision encoder directly.
     """
 
     def __init__(self, dim: int, num_tokens: int, hidden: int, out_dim: int):

@@ -16,7 +16,9 @@ TASK_EMBEDDING = "observation.language.embedding"  # added by the preprocessor f
 FUTURE = "intent.future"  # (T_fut, 6) the hand's future position and velocity
 FUTURE_MASK = "intent.future_mask"  # (T_fut,) 1 where the future lies inside the episode
 MODE = "intent.mode"  # (1,) the collaboration mode below
-LABELS = (FUTURE, FUTURE_MASK, MODE)
+GOAL = "intent.goal"  # (3,) where the phase takes the TCP when the cameras show it, base frame, m
+GOAL_MASK = "intent.goal_mask"  # (1,) 1 where intent.goal holds a goal
+LABELS = (FUTURE, FUTURE_MASK, MODE, GOAL, GOAL_MASK)
 
 MODE_AUTONOMOUS, MODE_REMOTE, MODE_PHYSICAL = 0, 1, 2
 NUM_MODES = 3

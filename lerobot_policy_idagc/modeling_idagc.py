@@ -18,7 +18,7 @@ from .ema import WeightAverage
 from .ensembling import TemporalEnsembler
 from .input_checks import check_batch
 from .model_card import idagc_model_card
-from .network import IDAGCNetwork
+from .network import GOAL_POSITION_UNIT, IDAGCNetwork
 
 logger = logging.getLogger(__name__)
 
@@ -26,7 +26,8 @@ logger = logging.getLogger(__name__)
 class IDAGCPolicy(PreTrainedPolicy):
     """Intent-driven adaptive generalized collaboration policy (IDAGC).
 
-    Loss = alpha * KL(q(Z|X,Y) || p(Z|X)) + beta * recon(Y) + gamma * BC + mode_weight * CE(mode).
+    Loss = alpha * KL(q(Z|X,Y) || p(Z|X)) + beta * recon(Y) + gamma * BC + mode_weight * CE(mode)
+    (+ extras.goal_weight * the goal head's squared error, where configured).
     The intent label Y reaches the network in metres and m/s; the network's IntentFrame
     (buffers saved with the policy) maps it to the HIE's anchored units, and
     `predict_intent` maps samples back to metres and m/s.
@@ -144,9 +145,23 @@ class IDAGCPolicy(PreTrainedPolicy):
             info.update(mode_ce=ce.mean().item(),
                         mode_acc=(out.mode_logits.argmax(-1) == mode).float().mean().item())
 
+        if out.goal is not None:
+            per_sample = per_sample + self._goal_loss(out.goal, batch, info)
+
         loss = per_sample if reduction == "none" else per_sample.mean()
         info["loss"] = per_sample.mean().item()
         return loss, info
+
+    def _goal_loss(self, predicted: Tensor, batch: dict[str, Tensor], info: dict) -> Tensor:
+        """goal_weight * squared error of the goal head (B,), zero on frames without a goal."""
+        if keys.GOAL not in batch:
+            self._warn_once("goal", f"IDAGC: no '{keys.GOAL}' label in the batch: the goal loss is off.")
+            return predicted.new_zeros(predicted.shape[0])
+        target = self.network.goal_target(batch[keys.GOAL].float(), batch)
+        mask = batch[keys.GOAL_MASK].float().reshape(-1) if keys.GOAL_MASK in batch else predicted.new_ones(len(predicted))
+        error = (predicted - target).norm(dim=-1)
+        info["goal_mm"] = ((error * mask).sum() / mask.sum().clamp_min(1)).item() * GOAL_POSITION_UNIT * 1000
+        return self.config.extras.goal_weight * F.mse_loss(predicted, target, reduction="none").mean(-1) * mask
 
     @torch.inference_mode()
     def predict_action_chunk(self, batch: dict[str, Tensor], **kwargs) -> Tensor:

@@ -8,6 +8,7 @@ One forward pass, as in the paper's Fig. 2:
     force window   -> causal conv (+ spectrogram ResNet) -----> force token
     newest hand-track sample [x - x_EE, xdot] -> linear ---------> track token
     [task, views, state, force, track] -> mode head -> mode logits
+    [views] -> goal head -> scene goal relative to the EE (training-only auxiliary, extras.goal_weight > 0)
     mode selects X (hand track, + force in physical interaction) -> HIE -> Z -> Z token
     [task, views, state, force, Z, track, action] -> causal Transformer -> action token -> MLP -> chunk
     chunk + current pose from the state -> set-points (state-anchored actions)
@@ -35,6 +36,7 @@ from .units import DatasetUnits
 
 # Metres per unit of the track token's hand-to-EE position (the hand is within about a metre of the EE).
 TRACK_POSITION_UNIT = 0.1
+GOAL_POSITION_UNIT = 0.1  # metres per unit of the goal head's output
 
 
 @dataclass
@@ -46,6 +48,7 @@ class NetworkOutput:
     intent: IntentOutput | None
     intent_target: Tensor | None = None  # (B, T_fut, 6) the label in the intent frame, when one was given
     intent_anchor: Tensor | None = None  # (B, 6) the newest track sample the intent frame is relative to
+    goal: Tensor | None = None  # (B, 3) the goal head's scene goal relative to the EE, in GOAL_POSITION_UNIT
 
 
 class IDAGCNetwork(nn.Module):
@@ -89,6 +92,12 @@ class IDAGCNetwork(nn.Module):
         self.action_head = ActionHead(d, config.head_hidden_dim, config.chunk_size, config.action_dim)
         self.action_anchor = (ActionAnchor(self.units, extras.action_anchor_state_indices, extras.action_offset_scales)
                               if extras.action_anchor_state_indices else None)
+        # The goal head reads the view tokens only, so its loss can be met by looking, not by the state. Built
+        # last, so that the other modules' initial weights do not depend on whether it exists.
+        first_view = int(config.use_language)
+        self.view_tokens = slice(first_view, first_view + len(config.camera_keys))
+        self.goal_head = (TokenHead(d, len(config.camera_keys), config.head_hidden_dim, 3)
+                          if extras.goal_weight > 0 else None)
 
     def encode_observation(self, batch: dict[str, Tensor]) -> Tensor:
         """[task, views..., state, force] tokens: (B, N_obs, D)."""
@@ -173,7 +182,12 @@ class IDAGCNetwork(nn.Module):
         features = self.trunk(torch.cat(tokens, dim=1))
         head = self.action_head(features[:, -1])
         actions = head if self.action_anchor is None else self.action_anchor(head, batch[keys.STATE])
-        return NetworkOutput(actions, head, mode_logits, mode, intent, target, anchor)
+        goal = None if self.goal_head is None else self.goal_head(obs_tokens[:, self.view_tokens])
+        return NetworkOutput(actions, head, mode_logits, mode, intent, target, anchor, goal)
+
+    def goal_target(self, goal: Tensor, batch: dict[str, Tensor]) -> Tensor:
+        """The `intent.goal` label (B, 3), metres in the base frame -> relative to the EE, GOAL_POSITION_UNIT."""
+        return (goal - self.action_anchor.pose(batch[keys.STATE])[:, :3]) / GOAL_POSITION_UNIT
 
     def track_token_input(self, batch: dict[str, Tensor]) -> Tensor:
         """(B, 6): the newest hand sample, its position relative to the EE in units of TRACK_POSITION_UNIT

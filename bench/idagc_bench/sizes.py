@@ -15,11 +15,11 @@ METHODS = {
     "IDAGC no force": ["--policy.type=idagc", "--policy.use_force=false", "--policy.acting.compliance_stiffness=null"],
     "IDAGC without FiLM": ["--policy.type=idagc", "--policy.use_film=false"],
     # BAKU (Haldar et al. 2024): FiLM ResNet-18 + MiniLM + GPT trunk + MLP head, chunking with temporal
-    # ensembling; that is IDAGC without the HIE, the track token, force and the mode head.
+    # ensembling; that is IDAGC without the HIE, the track token, force, the mode head and the goal head.
     "BAKU": ["--policy.type=idagc", "--policy.use_intent=false", "--policy.use_force=false",
              "--policy.use_mode_head=false", "--policy.extras.use_track_token=false",
              "--policy.acting.intent_setpoint_lookahead_s=null", "--policy.acting.compliance_stiffness=null",
-             "--policy.acting.newest_chunk_in_physical=false"],
+             "--policy.acting.newest_chunk_in_physical=false", "--policy.extras.goal_weight=0"],
     # LeRobot's ACT, with IDAGC's chunk and ensembling; no ImageNet weights offline.
     "ACT": ["--policy.type=act", "--policy.pretrained_backbone_weights=null", "--policy.chunk_size=10",
             "--policy.n_action_steps=1", "--policy.temporal_ensemble_coeff=0.01"],

@@ -181,6 +181,37 @@ def test_training_gates_with_the_mode_label(synthetic_dataset_root, build_tiny_p
     assert seen[0][physical][..., 6:].abs().sum() > 0
 
 
+def test_goal_head_learns_from_the_views_only_where_a_goal_is_labelled(synthetic_dataset_root, build_tiny_policy,
+                                                                       load_training_batch):
+    policy, pre, _, _ = build_tiny_policy(synthetic_dataset_root, dropout=0.0)  # the goal head is on by default
+    batch = pre(load_training_batch(synthetic_dataset_root, policy.config)[0])
+    n = len(batch["observation.state"])
+    labelled = torch.arange(n) % 2 == 0
+    batch["intent.goal"] = torch.randn(n, 3) * 0.1 + torch.tensor([0.5, 0.0, 0.15])
+    batch["intent.goal_mask"] = labelled.float().unsqueeze(-1)
+    policy.train()
+    loss, info = policy.forward(batch, reduction="none")
+    assert info["goal_mm"] > 0
+    moved = dict(batch, **{"intent.goal": batch["intent.goal"] + 0.2})
+    torch.manual_seed(0)
+    loss, _ = policy.forward(batch, reduction="none")
+    torch.manual_seed(0)
+    loss_moved, _ = policy.forward(moved, reduction="none")
+    assert (loss_moved[labelled] != loss[labelled]).all()
+    torch.testing.assert_close(loss_moved[~labelled], loss[~labelled])  # an unlabelled frame ignores the label
+
+    network = policy.network
+    network.zero_grad()
+    out = network(batch)
+    policy._goal_loss(out.goal, batch, {}).sum().backward()
+    grads = {name: None if p.grad is None else p.grad.abs().sum().item() for name, p in network.named_parameters()}
+    assert any(grads[k] for k in grads if k.startswith("vision."))
+    assert not any(grads[k] for k in grads if k.startswith(("state.", "force.")))  # the views alone
+
+    plain, _, _, _ = build_tiny_policy(synthetic_dataset_root, extras={"goal_weight": 0.0})
+    assert plain.network.goal_head is None and "goal_mm" not in plain.forward(batch)[1]
+
+
 def test_missing_required_feature_is_an_error_naming_it(reduced_dataset_root, build_tiny_policy):
     with pytest.raises(ValueError, match="observation.force"):
         build_tiny_policy(reduced_dataset_root)
@@ -203,8 +234,12 @@ def test_action_anchor_outside_the_state_is_an_error_naming_the_fix(synthetic_da
         build_tiny_policy(synthetic_dataset_root, use_force=False, extras=no_anchors)
     with pytest.raises(ValueError, match="force in the base frame.*--policy.use_force=false"):
         build_tiny_policy(synthetic_dataset_root, extras=no_anchors)
-    policy, *_ = build_tiny_policy(synthetic_dataset_root, use_state=False, use_force=False, extras=no_anchors,
-                                   acting={"intent_setpoint_lookahead_s": None, "compliance_stiffness": None})
+    no_pose_rules = {"intent_setpoint_lookahead_s": None, "compliance_stiffness": None}
+    with pytest.raises(ValueError, match="goal_weight.*x, y, z action anchors.*--policy.extras.goal_weight=0"):
+        build_tiny_policy(synthetic_dataset_root, use_state=False, use_force=False, extras=no_anchors,
+                          acting=no_pose_rules)
+    policy, *_ = build_tiny_policy(synthetic_dataset_root, use_state=False, use_force=False,
+                                   extras={**no_anchors, "goal_weight": 0.0}, acting=no_pose_rules)
     assert policy.network.action_anchor is None
 
 

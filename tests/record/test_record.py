@@ -274,3 +274,22 @@ def test_settle_steps_record_the_expert_stopping_at_the_goal_after_the_success()
     with pytest.raises(ValueError, match="settle-steps"):
         record_module.check_config(record_module.RecordConfig(tasks=["PHRIObstacle-v0"], episodes=1, root=Path("x"),
                                                               repo_id="a/b", settle_steps=-1))
+
+
+def test_goal_label_is_where_the_phase_takes_the_tcp(dataset, manifest):
+    """PHRIObstacle's goal is B throughout (the last frame is one step before the expert reaches the 3 cm
+    success radius); in the hand-over tasks the object is the goal until it is held, then the human's hand
+    leads (mask 0)."""
+    columns = episode_columns(dataset, "intent.goal", "intent.goal_mask", "observation.state")
+    masks = []
+    for record in manifest.episodes:
+        episode = columns[record.episode_index]
+        mask = episode["intent.goal_mask"].reshape(-1)
+        masks.append(mask)
+        assert set(mask.tolist()) <= {0.0, 1.0}
+        assert not episode["intent.goal"][mask == 0].any()
+        if record.task.startswith("PHRIObstacle"):
+            assert mask.all()
+            np.testing.assert_allclose(episode["intent.goal"], episode["intent.goal"][:1].repeat(len(mask), 0))
+            assert np.linalg.norm(episode["observation.state"][-1, 7:10] - episode["intent.goal"][-1]) < 0.05
+    assert {0.0, 1.0} <= set(np.concatenate(masks).tolist())

@@ -25,9 +25,9 @@ from pathlib import Path
 from ..sizes import METHODS, policy_flags, slug
 
 # The flags a LIBERO dataset needs on top of a method's: its actions are OSC deltas, not EE poses (no state
-# anchors), and it runs at 20 Hz.
+# anchors, so no goal relative to the EE either), and it runs at 20 Hz.
 LIBERO_IDAGC_FLAGS = policy_flags({"extras.action_anchor_state_indices": "[]", "extras.action_offset_scales": "[]",
-                                   "acting.control_rate_hz": 20})
+                                   "extras.goal_weight": 0, "acting.control_rate_hz": 20})
 ROWS = {
     "IDAGC (no force, no HIE) = BAKU": METHODS["BAKU"] + LIBERO_IDAGC_FLAGS,
     "IDAGC without FiLM": METHODS["BAKU"] + LIBERO_IDAGC_FLAGS + ["--policy.use_film=false"],

@@ -23,7 +23,9 @@ HISTORY_KEYS = ("observation.force", "observation.motion", "observation.human")
 FUTURE_KEY = "intent.future"
 FUTURE_MASK_KEY = "intent.future_mask"
 MODE_KEY = "intent.mode"
-LABEL_KEYS = (FUTURE_KEY, FUTURE_MASK_KEY, MODE_KEY)
+GOAL_KEY = "intent.goal"
+GOAL_MASK_KEY = "intent.goal_mask"
+LABEL_KEYS = (FUTURE_KEY, FUTURE_MASK_KEY, MODE_KEY, GOAL_KEY, GOAL_MASK_KEY)
 # The scripted human's own plan (env.human_plan): neither a policy input nor a training label; the bench's
 # oracle reads it to bound what any intent predictor could reach in this simulator.
 PLAN_KEY = "privileged.human_plan"
@@ -78,6 +80,20 @@ def label_features(t_fut: int = FUTURE_LENGTH) -> dict:
             "shape": (1,),
             "names": ["mode"],
             "info": {"content": "collaboration mode", "values": {str(k): v for k, v in MODE_NAMES.items()}},
+        },
+        GOAL_KEY: {
+            "dtype": "float32",
+            "shape": (3,),
+            "names": ["x", "y", "z"],
+            "info": {"frame": "robot base", "units": "m",
+                     "content": "where the current phase takes the TCP when the cameras show it (the env's "
+                                "scene_goal: goal B, the named object, the slot); 0 where intent.goal_mask is 0"},
+        },
+        GOAL_MASK_KEY: {
+            "dtype": "float32",
+            "shape": (1,),
+            "names": ["valid"],
+            "info": {"content": "1 where intent.goal holds a goal, 0 where the human's hand leads"},
         },
     }
 

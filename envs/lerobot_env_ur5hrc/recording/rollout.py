@@ -10,7 +10,7 @@ import gymnasium as gym
 import numpy as np
 
 from ..tasks.base import MODE_PHYSICAL
-from .features import CAMERA_KEYS, FUTURE_LENGTH, MODE_KEY, MODE_NAMES, PLAN_KEY
+from .features import CAMERA_KEYS, FUTURE_LENGTH, GOAL_KEY, GOAL_MASK_KEY, MODE_KEY, MODE_NAMES, PLAN_KEY
 
 
 @dataclass
@@ -45,13 +45,17 @@ def collaboration_mode(info: dict) -> int:
 
 
 def dataset_frame(observation: dict, info: dict, action: np.ndarray) -> dict:
-    """The dataset frame of one policy step: what the policy saw, what the expert did, and the mode."""
+    """The dataset frame of one policy step: what the policy saw, what the expert did, the mode and the goal."""
     frame = {key: np.array(observation["pixels"][key.rsplit(".", 1)[-1]], dtype=np.uint8) for key in CAMERA_KEYS}
     frame["observation.state"] = np.array(observation["agent_pos"], dtype=np.float32)
     for name in ("force", "motion", "human"):
         frame[f"observation.{name}"] = np.array(observation[name], dtype=np.float32)
     frame["action"] = np.array(action, dtype=np.float32)
     frame[MODE_KEY] = np.array([collaboration_mode(info)], dtype=np.int64)
+    goal = np.asarray(info["scene_goal"], dtype=np.float32)
+    known = bool(np.isfinite(goal).all())
+    frame[GOAL_KEY] = goal if known else np.zeros(3, np.float32)
+    frame[GOAL_MASK_KEY] = np.array([float(known)], dtype=np.float32)
     return frame
 
 
