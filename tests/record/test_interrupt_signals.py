@@ -1,5 +1,6 @@
 """SIGTERM and SIGHUP stop the recorder as Ctrl-C does: every finished episode is kept and loads."""
 
+import ctypes
 import re
 import signal
 import subprocess
@@ -43,6 +44,25 @@ def test_a_stop_signal_between_writes_raises_keyboard_interrupt(signum):
         signal.raise_signal(signum)
         reached.append(True)
     assert not reached and stopped.value.signum == signum
+
+
+def test_a_stop_signal_inside_a_ctypes_call_is_still_the_stop():
+    """ctypes rewrites an exception raised while it converts an argument (where a signal handler can run)
+    into ctypes.ArgumentError; the recorder must still see the stop, not crash with exit code 1."""
+    skip_if_ignored(signal.SIGTERM)
+
+    class SignalledArgument:
+        @property
+        def _as_parameter_(self):
+            signal.raise_signal(signal.SIGTERM)
+            return 0
+
+    with pytest.raises(KeyboardInterrupt) as stopped, stop_signals_interrupt():
+        ctypes.CDLL(None).abs(SignalledArgument())
+    assert stopped.value.signum == signal.SIGTERM
+    assert isinstance(stopped.value.__cause__, ctypes.ArgumentError)
+    with pytest.raises(ctypes.ArgumentError), stop_signals_interrupt():  # no signal: the error stays itself
+        ctypes.CDLL(None).abs(object())
 
 
 def wait_for_kept_episodes(process: subprocess.Popen, log: Path, count: int, timeout: float = 120) -> None:

@@ -19,10 +19,6 @@ class Interrupted(KeyboardInterrupt):
         self.signum = signum
 
 
-def _raise(signum, frame):
-    raise Interrupted(signum)
-
-
 @contextmanager
 def _handling(handler):
     if threading.current_thread() is not threading.main_thread():
@@ -40,9 +36,25 @@ def _handling(handler):
 
 @contextmanager
 def stop_signals_interrupt():
-    """Inside the block SIGTERM and SIGHUP raise KeyboardInterrupt (Interrupted) as SIGINT does."""
-    with _handling(_raise):
-        yield
+    """Inside the block SIGTERM and SIGHUP raise KeyboardInterrupt (Interrupted) as SIGINT does.
+
+    A signal that lands inside a C call can surface as that call's own error instead: ctypes (MuJoCo's EGL
+    binding) rewrites an exception raised while it converts arguments into `ctypes.ArgumentError("argument 1:
+    Interrupted: SIGTERM")`. Such an error is turned back into the stop it is.
+    """
+    raised = []
+
+    def handler(signum, frame):
+        raised.append(signum)
+        raise Interrupted(signum)
+
+    try:
+        with _handling(handler):
+            yield
+    except Exception as error:
+        if raised and Interrupted.__name__ in str(error):
+            raise Interrupted(raised[-1]) from error
+        raise
 
 
 @contextmanager

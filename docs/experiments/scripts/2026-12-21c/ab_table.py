@@ -1,7 +1,11 @@
-"""Two arms of an A/B from their lerobot-eval outputs: per task each seed's success %, the mean with its
-95 % interval (bootstrap over seeds and episodes), and the interval of the difference B - A.
+"""Two arms of an A/B: per task each seed's success %, the mean with its 95 % interval (bootstrap over
+seeds and episodes), and the interval of the difference B - A.
 
-    python ab_table.py OUT_A OUT_B
+    python ab_table.py ARM_A ARM_B
+
+An arm is a report's OUT folder (its lerobot-eval outputs), or a JSON file {row: {task: [[0/1 per episode]
+per seed]}} with row "" for IDAGC and "held-out letter" (`--export OUT FILE` writes one from an OUT folder,
+so an arm outlives the machine its checkpoints were on).
 """
 import json
 import sys
@@ -23,20 +27,35 @@ def episodes(out: Path, run: str, task: str) -> list[float] | None:
     return [float(s) for s in json.loads(info.read_text())["per_task"][0]["metrics"]["successes"]]
 
 
+def load_arm(path: Path) -> dict:
+    """{row: {task: [episodes per seed]}}, only the tasks every seed of the row was evaluated on."""
+    if path.is_file():
+        return json.loads(path.read_text())
+    arm = {}
+    for label, runs in ROWS.items():
+        for task in TASKS:
+            per_seed = [episodes(path, run, task) for run in runs]
+            if all(e is not None for e in per_seed):
+                arm.setdefault(label, {})[task] = per_seed
+    return arm
+
+
 def difference_interval(a: list[np.ndarray], b: list[np.ndarray]) -> list[float]:
     """95 % interval (points) of B - A, the two arms resampled independently."""
     diffs = bootstrap_means([list(e) for e in b], seed=1) - bootstrap_means([list(e) for e in a], seed=0)
     return [float(x) for x in np.percentile(diffs, [2.5, 97.5]) * 100]
 
 
-out_a, out_b = Path(sys.argv[1]), Path(sys.argv[2])
+if sys.argv[1] == "--export":
+    Path(sys.argv[3]).write_text(json.dumps(load_arm(Path(sys.argv[2]))) + "\n")
+    sys.exit(0)
+arm_a, arm_b = (load_arm(Path(p)) for p in sys.argv[1:3])
 print("| task | A seeds | A mean [95 %] | B seeds | B mean [95 %] | B - A [95 %] |\n|---|---|---|---|---|---|")
-for label, runs in ROWS.items():
+for label in ROWS:
     for task in TASKS:
-        arms = [[episodes(out, run, task) for run in runs] for out in (out_a, out_b)]
-        if any(e is None for arm in arms for e in arm):
+        if task not in arm_a.get(label, {}) or task not in arm_b.get(label, {}):
             continue
-        a, b = ([np.asarray(e) for e in arm] for arm in arms)
+        a, b = ([np.asarray(e) for e in arm[label][task]] for arm in (arm_a, arm_b))
         cells = []
         for arm in (a, b):
             low, high = bootstrap_interval([list(e) for e in arm])
