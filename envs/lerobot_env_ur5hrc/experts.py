@@ -58,6 +58,12 @@ class _Expert:
         self.yaw = 0.0
         self.pointed = False  # the pointing hand has arrived above the object
 
+    @property
+    def approaching(self) -> bool:
+        """Heading for the point above an object it will grasp: a perturbed set-point here only delays the
+        descent, which starts once the TCP is within 1 cm of that point, so the grasp itself stays exact."""
+        return self.phase == "approach"
+
     def _action(self, pos: np.ndarray, gripper: float, yaw: float = 0.0) -> np.ndarray:
         return np.array([*pos, 0.0, 0.0, yaw, gripper], dtype=np.float32)
 

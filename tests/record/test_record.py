@@ -242,6 +242,27 @@ def test_action_noise_is_executed_but_the_expert_action_is_recorded():
                                                               repo_id="a/b", action_noise=-0.1))
 
 
+def test_action_noise_also_perturbs_the_approach_to_a_grasp_and_the_grasp_still_succeeds():
+    simulators = SimulatorPool(image_size=32)
+    env, expert = simulators.get("WritingAssist-v0", "nominal")
+    executed, approaching = [], []
+    step, act = env.step, expert.__call__
+    env.step = lambda action: executed.append(np.array(action)) or step(action)
+    # run_episode calls expert(obs): a dunder call ignores instance attributes, so spy through a subclass
+    expert.__class__ = type("SpiedExpert", (type(expert),), {
+        "__call__": lambda self, obs: (lambda a: approaching.append(self.approaching) or a)(act(obs))})
+    noisy = run_episode(env, expert, seed=4, action_noise=0.01)
+    recorded = np.stack([frame["action"] for frame in noisy.frames])
+    difference = np.stack(executed) - recorded
+    approaching = np.array(approaching)
+    physical = np.array([frame["intent.mode"][0] == 2 for frame in noisy.frames])
+    assert approaching.sum() >= 5, "the marker's approach lasts several steps"
+    assert difference[approaching, :3].any(axis=1).all(), "every approach step is perturbed"
+    assert not difference[~approaching & ~physical].any(), "the descent, grasp and return are not"
+    assert noisy.success, "the expert still grasps, writes and puts the marker back"
+    simulators.close()
+
+
 def test_a_task_named_twice_gets_twice_the_episodes_and_one_card_row(tmp_path):
     root = tmp_path / "weighted"
     record_module.record(_config(root, tasks=["PHRIObstacle-v0", "RemoteHandover-v0", "PHRIObstacle-v0"],

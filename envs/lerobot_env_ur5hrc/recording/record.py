@@ -322,8 +322,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--max-attempts", type=int, default=None, help="stop after this many episodes were run")
     parser.add_argument("--push-to-hub", action="store_true", help="upload the dataset and its card when done")
     parser.add_argument("--action-noise", type=float, default=0.0,
-                        help="m: in physical interaction, execute the expert's position set-point plus Gaussian noise "
-                             "of this std and record the expert's action (DART: shows recoveries); default 0")
+                        help="m: in physical interaction and on the approach to a grasp, execute the expert's position "
+                             "set-point plus Gaussian noise of this std and record the expert's action (DART: shows "
+                             "recoveries); default 0")
     parser.add_argument("--settle-steps", type=int, default=0,
                         help="expert steps still recorded after each success, so the data shows the robot stopping "
                              "at its goal (episodes otherwise end as the goal is reached); default 0")
