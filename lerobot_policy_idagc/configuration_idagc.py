@@ -277,7 +277,7 @@ class IDAGCConfig(PreTrainedConfig):
                 raise ValueError(f"acting.compliance_stiffness must be positive (N/m), got "
                                  f"{acting.compliance_stiffness}, or pass --policy.acting.compliance_stiffness=null.")
         if not (math.isfinite(extras.goal_weight) and extras.goal_weight >= 0) or (
-                extras.goal_weight and len(extras.action_anchor_state_indices) < 3):
+                extras.goal_weight and anchors < 3):
             raise ValueError(f"extras.goal_weight must be >= 0 and needs the x, y, z action anchors, got "
                              f"{extras.goal_weight}: pass --policy.extras.goal_weight=0.")
         if extras.intent_pretrain_steps < 0 or (extras.intent_pretrain_steps and not self.use_intent):
