@@ -573,7 +573,7 @@ human changed intent.
 
 {_headroom_section(intent)}
 
-e_avg / best baseline e_avg (goals: <= 0.33 overall, <= 0.13 after intent changes):
+e_avg over 1 s / the best baseline's, per slice (the goal is on the headroom table above):
 {chr(10).join(f"- {name}: " + ", ".join(f"{k} {v:.2f}" for k, v in sorted(r.items())) for name, r in ratios.items() if r)}
 
 ### As the paper measures it
