@@ -259,8 +259,9 @@ def stage_intent(runner: Runner, size: RunSize, out: Path, root: Path, split: di
     result_path = out / "intent.json"
     if result_path.is_file():
         cached = json.loads(result_path.read_text())
-        if cached.get("split") == split and {"paper", "change", "oracle", "epochs_run"} <= set(cached):  # older: lack them
-            return cached
+        if cached.get("split") == split and {"paper", "change", "oracle", "epochs_run"} <= set(cached) and (
+                cached["oracle"]["skipped"] or any(r["method"] == ORACLE_ROW for r in cached["paper"]["rows"])):
+            return cached  # older files lack some of these
     from .baselines import ALL_BASELINES
     from .baselines.oracle import PlanOracle, skip_reason
     from .hie import HIEPredictor
@@ -325,6 +326,7 @@ def _paper_protocol(size: RunSize, checkpoint: Path, root: Path, device: str, tr
     """Table II as the paper measures it (paper_protocol.py): PHRIObstacle's physical frames, 10 ms and 0.1 s."""
     from .baselines import BayesianMLPBaseline, ConstantVelocityBaseline, LSTMBaseline
     from .baselines.online_mlp import OnlineMLPBaseline
+    from .baselines.oracle import PlanOracle, skip_reason
     from .hie import HIEPredictor
     from .hie_alone import HIEAlone
     from .paper_protocol import SHORT_HORIZON, paper_rows, physical_frames
@@ -342,6 +344,8 @@ def _paper_protocol(size: RunSize, checkpoint: Path, root: Path, device: str, tr
         "LSTM (Franceschi et al.)": LSTMBaseline(horizon=horizon, epochs=epochs),
         "constant velocity": ConstantVelocityBaseline(horizon=horizon),
     }
+    if not skip_reason(train):
+        predictors[ORACLE_ROW] = PlanOracle()
     return {"rows": paper_rows(predictors, train, test), "train_frames": len(train), "test_frames": len(test)}
 
 
@@ -585,7 +589,8 @@ head's gating" acts as the policy does.
 
 {_table(intent["paper"]["rows"], ["method", "horizon", "frames", "e_avg_mm", "e_max_mm"])}
 
-e_avg / best baseline's (goal <= 0.33; the paper: 0.13): {_paper_ratio(intent)}
+e_avg / best baseline's (goal <= 0.33; the paper: 0.13): {_paper_ratio(intent)}; the privileged oracle's, the
+bound of this simulator: {_paper_ratio(intent, ORACLE_ROW)}
 
 ### At an intent change
 
@@ -703,10 +708,12 @@ Goal ({goal["slice"]}: ratio <= {goal["ratio"]} and headroom closed >= {goal["he
 {"; ".join(verdicts)}."""
 
 
-def _paper_ratio(intent: dict) -> str:
+def _paper_ratio(intent: dict, method: str = PAPER_HIE_ROW) -> str:
     from .intent_eval import ratio_to_best_baseline
 
-    ratios = ratio_to_best_baseline(intent["paper"]["rows"], PAPER_HIE_ROW, baselines=PAPER_BASELINES,
+    if not any(r["method"] == method for r in intent["paper"]["rows"]):
+        return "-"
+    ratios = ratio_to_best_baseline(intent["paper"]["rows"], method, baselines=PAPER_BASELINES,
                                     group_key="horizon")
     return ", ".join(f"{h} {r:.2f}" for h, r in ratios.items()) or "-"
 

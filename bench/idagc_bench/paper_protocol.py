@@ -4,7 +4,8 @@ The paper scores intent estimators on its pHRI obstacle-avoidance data at 100 Hz
 horizons only (its baselines predict short term): e_avg and e_max of the position, in mm. Here: the
 PHRIObstacle frames in physical interaction of the report's split (80 % train, 20 % test episodes),
 horizons of one sample (10 ms) and ten (0.1 s). Every method is gated by the true mode (the HIE's X holds
-f_h there); the policy's HIE gated by its own mode head is an extra row.
+f_h there); the policy's HIE gated by its own mode head is an extra row, and the privileged oracle
+(the scripted human's own plan) bounds what the simulator lets any method reach.
 """
 
 from __future__ import annotations
@@ -29,7 +30,10 @@ def paper_rows(predictors: dict, train: IntentSet, test: IntentSet) -> list[dict
     """One row per (method, horizon): e_avg, e_max (mm) over the test frames' valid future samples."""
     rows = []
     for name, predictor in predictors.items():
-        predictor.fit(train.X, train.Y[:, :SHORT_HORIZON], train.mask[:, :SHORT_HORIZON])
+        if hasattr(predictor, "fit_frames"):  # the privileged oracle reads the human's plan of whole frames
+            predictor.fit_frames(train)
+        else:
+            predictor.fit(train.X, train.Y[:, :SHORT_HORIZON], train.mask[:, :SHORT_HORIZON])
         prediction = predict(predictor, test)[0]
         for horizon, steps in HORIZONS.items():
             errors = position_errors_mm(prediction[:, :steps], test.Y[:, :steps])

@@ -168,7 +168,7 @@ def test_policy_and_baselines_train_on_split_json_and_the_held_out_profile_is_re
     if split["held_out_episodes"]:
         held_rows = [line for line in text.splitlines() if re.match(rf"\| [^|]+ \| {held_out} \|", line)]
         assert len(held_rows) == 7  # the policy's HIE, the HIE alone, four baselines and the oracle
-        ratio_lines = text.split("e_avg / best baseline e_avg")[1].split("\n\n")[0]
+        ratio_lines = text.split("e_avg over 1 s / the best baseline's, per slice")[1].split("\n\n")[0]
         assert re.search(r"- IDAGC \(HIE\): .*\ball \d", ratio_lines) and held_out not in ratio_lines
     else:
         assert f"no episode of the held-out profile {split['held_out_profile']}" in text
