@@ -64,9 +64,9 @@ class FiLMResNetEncoder(nn.Module):
     def forward(self, images: Tensor, condition: Tensor | None) -> Tensor:
         if self.image_resize is not None and images.shape[-1] != self.image_resize:
             images = F.interpolate(images, size=(self.image_resize, self.image_resize), mode="bilinear", antialias=True)
-        # NHWC activations are oneDNN's fast layout on CPU. The weights stay contiguous:
-        # safetensors refuses to save channels-last tensors (weights and optimizer state).
-        h = self.stem(images.contiguous(memory_format=torch.channels_last))
+        # NCHW: with GroupNorm, channels-last activations were slower on CPU at every size and thread count
+        # measured (benchmarks/vision_layout_speed.py).
+        h = self.stem(images)
         for i, block in enumerate(self.blocks):
             h = block(h)
             if self.films is not None and condition is not None:
