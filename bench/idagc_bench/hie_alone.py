@@ -55,6 +55,13 @@ class HIEAlone(TorchBaseline):
         recon = (((out.future - yn) ** 2).mean(-1) * w).sum() / w.sum().clamp(min=1.0)
         return recon + out.posterior.kl_to(out.prior).clamp_min(self.kl_free_bits).mean()
 
+    def _validation_loss(self, xn, yn, w):
+        # The point prediction's error (the prior's mean decoded), not the ELBO: the ELBO's KL sits at its
+        # free-bits floor and its reconstruction is of a prior sample, so it barely moves while the prediction
+        # still improves, and early stopping on it ended the training within a few epochs.
+        recon = ((self.net(xn, sample=False).future - yn) ** 2).mean(-1)
+        return (recon * w).sum() / w.sum().clamp(min=1.0)
+
     def _absolute(self, residual: torch.Tensor, Xr: np.ndarray, p0: np.ndarray) -> np.ndarray:
         y = self.y_norm.inverse(residual.detach().numpy()) * _residual_units(self.horizon)
         y += self._reference(Xr)

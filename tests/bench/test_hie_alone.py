@@ -30,3 +30,13 @@ def test_hie_alone_starts_as_constant_velocity_and_learns_the_turns():
     assert e_hie < 0.75 * e_cv, (e_cv, e_hie)
     samples = trained.sample(Xt, 4)
     assert samples.shape == (4, *Yt.shape) and np.abs(samples[0] - samples[1]).max() > 0
+
+
+def test_early_stopping_watches_the_point_prediction_not_the_elbo():
+    """The ELBO never falls below the KL's free bits whatever the prediction does; what early stopping
+    watches is the error of the prior mean's decoded future, which falls as the model learns the turns."""
+    X, Y = _turning_windows(256, seed=0)
+    model = HIEAlone(horizon=30, dim=32, heads=2, latent_dim=8, epochs=8, batch_size=32, kl_free_bits=2.0).fit(X, Y)
+    losses = model.validation_losses
+    assert min(losses) < model.kl_free_bits, losses
+    assert min(losses[1:]) < losses[0], losses

@@ -102,7 +102,8 @@ class TorchBaseline:
             self.net.eval()
             with torch.no_grad():
                 chunks = torch.arange(n_fit, len(xs)).split(4096)
-                validation = sum(float(self._loss(xs[i], ys[i], ws[i])) * len(i) for i in chunks) / (len(xs) - n_fit)
+                validation = sum(float(self._validation_loss(xs[i], ys[i], ws[i])) * len(i)
+                                 for i in chunks) / (len(xs) - n_fit)
             self.validation_losses.append(validation)
             if validation < best:
                 best, stale = validation, 0
@@ -120,6 +121,10 @@ class TorchBaseline:
     def _loss(self, xn, yn, w):
         err = ((self._forward(xn) - yn) ** 2).mean(-1)
         return (err * w).sum() / w.sum().clamp(min=1.0)
+
+    def _validation_loss(self, xn, yn, w):
+        """What early stopping watches: the training loss, unless that is not the point prediction's error."""
+        return self._loss(xn, yn, w)
 
     def _to_absolute(self, yn: torch.Tensor, p0: np.ndarray) -> np.ndarray:
         y = self.y_norm.inverse(yn.detach().numpy())
