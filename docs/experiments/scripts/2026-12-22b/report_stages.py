@@ -1,8 +1,8 @@
-"""The CPU report's intent and pHRI stages, run ahead of the report in its own work directory, on its IDAGC
+"""The CPU report's intent, pHRI and curve stages, run ahead of the report in its own work directory, on its IDAGC
 seed-1000 checkpoint: the report (`idagc-report --size cpu --out OUT`, running in the background on the
-training and evaluation stages) later finds intent.json and phri.json and keeps them.
+training and evaluation stages) later finds intent.json, phri.json and the curve's evaluations and keeps them.
 
-    python report_stages.py OUT [intent] [phri]
+    python report_stages.py OUT [intent] [phri] [curve]
 """
 import json
 import sys
@@ -25,3 +25,6 @@ if "intent" in stages:
 if "phri" in stages:
     cli.stage_phri(runner, CPU, out, checkpoint, "cpu")
     print("phri.json written", flush=True)
+if "curve" in stages:
+    for point in cli.stage_curve(runner, CPU, out, checkpoint, "cpu"):
+        print(point, flush=True)
