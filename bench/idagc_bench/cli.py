@@ -589,8 +589,8 @@ head's gating" acts as the policy does.
 
 {_table(intent["paper"]["rows"], ["method", "horizon", "frames", "e_avg_mm", "e_max_mm"])}
 
-e_avg / best baseline's (goal <= 0.33; the paper: 0.13): {_paper_ratio(intent)}; the privileged oracle's, the
-bound of this simulator: {_paper_ratio(intent, ORACLE_ROW)}
+e_avg / best baseline's (goal <= 0.33; the paper: 0.13): {_paper_ratio(intent)}; the privileged oracle's (the
+human's own plan): {_paper_ratio(intent, ORACLE_ROW)}
 
 ### At an intent change
 

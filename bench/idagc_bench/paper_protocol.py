@@ -5,7 +5,7 @@ horizons only (its baselines predict short term): e_avg and e_max of the positio
 PHRIObstacle frames in physical interaction of the report's split (80 % train, 20 % test episodes),
 horizons of one sample (10 ms) and ten (0.1 s). Every method is gated by the true mode (the HIE's X holds
 f_h there); the policy's HIE gated by its own mode head is an extra row, and the privileged oracle
-(the scripted human's own plan) bounds what the simulator lets any method reach.
+shows how far knowing the scripted human's own plan gets at these horizons.
 """
 
 from __future__ import annotations
