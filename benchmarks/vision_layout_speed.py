@@ -21,13 +21,9 @@ LAYOUTS = {"nchw": torch.contiguous_format, "channels_last": torch.channels_last
 
 
 def step_s(encoder: FiLMResNetEncoder, images: torch.Tensor, condition: torch.Tensor, layout) -> float:
-    """One forward + backward with the activations in `layout` (the encoder's own choice bypassed)."""
+    """One forward + backward of the encoder; the convolutions keep the images' `layout` throughout."""
     start = time.perf_counter()
-    h = encoder.stem(images.contiguous(memory_format=layout))
-    for block, film in zip(encoder.blocks, encoder.films, strict=True):
-        gamma, beta = film(condition).chunk(2, dim=-1)
-        h = (1 + gamma[..., None, None]) * block(h) + beta[..., None, None]
-    encoder.project(encoder.pool(h)).sum().backward()
+    encoder(images.contiguous(memory_format=layout), condition).sum().backward()
     return time.perf_counter() - start
 
 

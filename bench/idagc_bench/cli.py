@@ -711,8 +711,6 @@ Goal ({goal["slice"]}: ratio <= {goal["ratio"]} and headroom closed >= {goal["he
 def _paper_ratio(intent: dict, method: str = PAPER_HIE_ROW) -> str:
     from .intent_eval import ratio_to_best_baseline
 
-    if not any(r["method"] == method for r in intent["paper"]["rows"]):
-        return "-"
     ratios = ratio_to_best_baseline(intent["paper"]["rows"], method, baselines=PAPER_BASELINES,
                                     group_key="horizon")
     return ", ".join(f"{h} {r:.2f}" for h, r in ratios.items()) or "-"

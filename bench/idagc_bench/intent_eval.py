@@ -45,16 +45,21 @@ def evaluate(predictors: dict, train: IntentSet, test: IntentSet, held_out_profi
     rows = []
     groups = slices(test, held_out_profile)
     for name, predictor in tqdm(predictors.items(), desc="intent predictors", disable=not progress):
-        if hasattr(predictor, "fit_frames"):
-            predictor.fit_frames(train)
-        else:
-            predictor.fit(train.X, train.Y, train.mask)
+        fit(predictor, train)
         pred, samples = predict(predictor, test)
         for group, keep in groups.items():
             metrics = intent_metrics(pred[keep], test.Y[keep], RATE_HZ, test.mask[keep],
                                      None if samples is None else samples[:, keep])
             rows.append({"method": name, "slice": group, "frames": int(keep.sum()), **metrics})
     return rows
+
+
+def fit(predictor, data: IntentSet, horizon: int | None = None):
+    """Train on `data`: whole frames where the predictor reads them (the oracle), else X -> the first
+    `horizon` steps of Y (all of them for None)."""
+    if hasattr(predictor, "fit_frames"):
+        return predictor.fit_frames(data)
+    return predictor.fit(data.X, data.Y[:, :horizon], data.mask[:, :horizon])
 
 
 def predict(predictor, data: IntentSet, n_samples: int = MIN_ADE_SAMPLES):

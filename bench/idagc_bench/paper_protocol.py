@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from .intent_data import IntentSet
-from .intent_eval import predict
+from .intent_eval import fit, predict
 from .intent_metrics import position_errors_mm
 
 TASK = "PHRIObstacle-v0"
@@ -30,10 +30,7 @@ def paper_rows(predictors: dict, train: IntentSet, test: IntentSet) -> list[dict
     """One row per (method, horizon): e_avg, e_max (mm) over the test frames' valid future samples."""
     rows = []
     for name, predictor in predictors.items():
-        if hasattr(predictor, "fit_frames"):  # the privileged oracle reads the human's plan of whole frames
-            predictor.fit_frames(train)
-        else:
-            predictor.fit(train.X, train.Y[:, :SHORT_HORIZON], train.mask[:, :SHORT_HORIZON])
+        fit(predictor, train, SHORT_HORIZON)
         prediction = predict(predictor, test)[0]
         for horizon, steps in HORIZONS.items():
             errors = position_errors_mm(prediction[:, :steps], test.Y[:, :steps])
