@@ -198,7 +198,7 @@ def _train_and_evaluate(runner: Runner, size: RunSize, out: Path, root: Path, sp
     writes the held-out letter."""
     checkpoint = stage_train(runner, size, out, root, method, device, split["train_episodes"], seed, threads)
     rows = {seed_row(method, seed): stage_eval(runner, size, out, checkpoint, seed_row(method, seed), device)}
-    if method == INTENT_METHOD and size.eval_paper_acting:
+    if method == INTENT_METHOD and size.acting_ablations:
         row = seed_row(PAPER_ACTING_ROW, seed)
         rows[row] = stage_eval(runner, size, out, checkpoint, row, device, PAPER_ACTING_FLAGS)
     if method == INTENT_METHOD and size.held_out_letter and WRITING in size.tasks:
@@ -358,7 +358,8 @@ def stage_phri(runner: Runner, size: RunSize, out: Path, checkpoint: Path, devic
         start = time.time()
         seeds = range(size.eval_seed, size.eval_seed + size.phri_seeds_per_profile)
         result = run_phri_comparison(checkpoint, seeds, list(size.phri_profiles), device, with_expert=True,
-                                     max_steps=size.eval_episode_length)
+                                     max_steps=size.eval_episode_length,
+                                     acting_variants=size.acting_ablations)
         runner.note("phri", f"in-process: run_phri_comparison({checkpoint}, seeds {seeds.start}..{seeds.stop - 1}, "
                             f"profiles {', '.join(size.phri_profiles)})", time.time() - start)
         result_path.write_text(json.dumps(result) + "\n")
@@ -461,6 +462,10 @@ def _held_out_section(intent: dict, columns: list[str]) -> str:
     return (f"No policy or baseline trained on the {profile} human profile (episodes {episodes}, "
             f"{intent['held_out_frames']} frames), so this slice measures generalisation to an unseen human.\n\n"
             + _table(rows, columns))
+
+
+_ACTING_ROWS = """ The "IDAGC without ..." rows are the same checkpoint with one switch off, "paper acting" with all
+three off."""
 
 
 def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, evaluations: dict, intent: dict,
@@ -629,8 +634,8 @@ Window: {PHASE_WINDOW} (the paper scores full-time admittance over its whole run
 IDAGC acts in physical interaction with three inference-only switches: x, y, z set-points from the HIE's
 predicted hand trajectory (`--policy.acting.intent_setpoint_lookahead_s`), moved by the human's push over a stiffness
 (`--policy.acting.compliance_stiffness`), and the newest chunk instead of the temporal ensemble
-(`--policy.acting.newest_chunk_in_physical`). The "IDAGC without ..." rows are the same checkpoint with one switch off,
-"paper acting" with all three off; the defaults were chosen on seeds from 200000, which this table never uses.
+(`--policy.acting.newest_chunk_in_physical`); the defaults were chosen on seeds from 200000, which this table never
+uses.{_ACTING_ROWS if size.acting_ablations else ""}
 Goals: IDAGC theta < 60 deg, mu > 0.8, W+ <= 0.5x full-time admittance's.
 
 {markdown_table([r for r in phri["rows"] if r["profile"] == "all"])}

@@ -219,13 +219,15 @@ def rollouts(gym_id: str, methods: dict, profiles: list[str], seeds: list[int], 
 
 
 def run_phri_comparison(checkpoint, seeds, profiles, device: str = "cpu", progress: bool = True,
-                        max_steps: int | None = None, with_expert: bool = False) -> dict:
+                        max_steps: int | None = None, with_expert: bool = False,
+                        acting_variants: bool = True) -> dict:
     """Roll out IDAGC (the checkpoint), full-time admittance and role switching on the same episodes.
 
     Returns JSON-serialisable {"rows": per method and profile, "episodes": per episode, "traces": one
     example episode per method (the first profile's first seed), "settings": what produced them}.
     `max_steps` shortens episodes (tests); None keeps the task's 200. `with_expert` adds the privileged
-    scripted expert as a reference row ("expert (privileged)").
+    scripted expert as a reference row ("expert (privileged)"); `acting_variants` adds IDAGC
+    with its acting switches off.
     """
     from .policy_runner import PolicyRunner
 
@@ -234,7 +236,7 @@ def run_phri_comparison(checkpoint, seeds, profiles, device: str = "cpu", progre
     policy_env = {"render_cameras": runner.needs_cameras, "image_size": runner.image_size or 128}
     methods = {  # name -> (controller, env options); the baselines need no cameras
         "IDAGC": (PolicyController(runner), policy_env),
-        **_acting_variants(runner, checkpoint, device, policy_env),
+        **(_acting_variants(runner, checkpoint, device, policy_env) if acting_variants else {}),
         "full-time admittance": (baselines.AdmittanceController(), {"render_cameras": False}),
         "role switching": (baselines.RoleSwitchingController(), {"render_cameras": False}),
     }

@@ -79,7 +79,9 @@ class RunSize:
     # OMP_NUM_THREADS, else 1). Tiny models train fastest on one; the CPU-sized IDAGC updated in 0.30 s on
     # 2 threads vs 0.48 s on 1 (batch 24, idle 2 cores).
     train_threads: int | None = None
-    eval_paper_acting: bool = True  # also evaluate PAPER_ACTING_ROW (three more lerobot-eval runs)
+    # IDAGC also acts with its physical-interaction switches off: PAPER_ACTING_ROW in lerobot-eval (three more
+    # runs) and the switches one at a time in the pHRI stage (four more closed-loop rows).
+    acting_ablations: bool = True
     phri_seeds_per_profile: int = 10  # closed-loop PHRIObstacle episodes per human profile and method
     phri_profiles: tuple[str, ...] = ("nominal", "hesitant", "aggressive", "oscillatory", "conflicting")
     record_seed: int = 0
@@ -175,7 +177,7 @@ QUICK = RunSize(
     train_threads=2,  # the one training of the run: 2 threads update the model faster than 1
     parallel_evals=2,
     curve_checkpoints=1,  # within the 15-minute budget: the last checkpoint only
-    eval_paper_acting=False,
+    acting_ablations=False,  # the 15-minute budget: IDAGC as it acts by default only
     phri_seeds_per_profile=1,
     held_out_profile=None,  # every episode trains: the quick run must end with a policy that works
 )

@@ -166,6 +166,12 @@ def test_closed_loop_comparison_of_all_three_methods_gives_finite_metrics(compar
         assert n_ticks == 10 * episode["steps"]  # 100 Hz: ten controller ticks per env step
 
 
+def test_acting_variants_can_be_left_out(tiny_checkpoint):
+    result = run_phri_comparison(tiny_checkpoint, seeds=[100_002], profiles=["nominal"], progress=False, max_steps=3,
+                                 acting_variants=False)
+    assert {r["method"] for r in result["rows"]} == {"IDAGC", "full-time admittance", "role switching"}
+
+
 def test_policy_runner_names_what_the_observation_lacks(tiny_checkpoint):
     from idagc_bench.policy_runner import PolicyRunner
 
