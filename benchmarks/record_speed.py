@@ -1,9 +1,11 @@
 """Recording and loading speed of `ur5hrc-record` datasets.
 
-Measures, on the real simulator and expert: the simulator alone (rollouts, no writing), recording with AV1
-video and with PNG images (episodes/min, frames/s, everything included), and LeRobot's `__getitem__` time per
-item on each recording (no delta_timestamps: the 100 Hz history is already inside each frame; goal <= 3 ms).
-Prints a JSON object, then a table.
+Measures, on the real simulator and expert: the simulator alone (rollouts, no writing), writing those
+rollouts alone (PNG images), recording with AV1 video and with PNG images (episodes/min, frames/s,
+everything included; the recorder simulates in a worker process while it writes), and LeRobot's
+`__getitem__` time per item on each recording (no delta_timestamps: the 100 Hz history is already inside
+each frame; goal <= 3 ms). "serial / pipelined" is (simulator alone + writing alone) over the PNG
+recording's time: what simulating beside the writer saves. Prints a JSON object, then a table.
 
     python benchmarks/record_speed.py [--task RemoteHandover-v0] [--episodes 3] [--image-size 128] [--items 300]
 """
@@ -18,20 +20,39 @@ import numpy as np
 from lerobot.datasets.lerobot_dataset import LeRobotDataset
 from tqdm import tqdm
 
-from lerobot_env_ur5hrc.recording.record import RecordConfig, record
-from lerobot_env_ur5hrc.recording.rollout import run_episode
+from lerobot_env_ur5hrc.recording.features import (DATASET_FPS, FUTURE_LENGTH, ROBOT_TYPE, SENSOR_RATE_HZ,
+                                                   dataset_features)
+from lerobot_env_ur5hrc.recording.image_embedding import batched_image_embedding
+from lerobot_env_ur5hrc.recording.labels import sample_stride
+from lerobot_env_ur5hrc.recording.record import RecordConfig, record, write_episode
+from lerobot_env_ur5hrc.recording.rollout import Episode, run_episode
 from lerobot_env_ur5hrc.recording.simulators import SimulatorPool
 
 
-def simulator_only(task: str, episodes: int, image_size: int, seed: int) -> dict:
+def simulator_only(task: str, episodes: int, image_size: int, seed: int) -> tuple[dict, list[Episode], int]:
+    """The rollouts' timing, the rollouts, and the env's T_obs."""
     simulators = SimulatorPool(image_size)
     env, expert = simulators.get(task, "nominal")
-    frames, start = 0, time.perf_counter()
+    rollouts, start = [], time.perf_counter()
     for attempt in tqdm(range(episodes), desc="simulator only", unit="episode"):
-        frames += len(run_episode(env, expert, seed=seed + attempt).frames)
+        rollouts.append(run_episode(env, expert, seed=seed + attempt))
     seconds = time.perf_counter() - start
+    t_obs = env.observation_space["human"].shape[0]
     simulators.close()
-    return {"episodes": episodes, "frames": frames, "seconds": seconds}
+    return {"episodes": episodes, "frames": sum(len(r.frames) for r in rollouts), "seconds": seconds}, rollouts, t_obs
+
+
+def writing_only(rollouts: list[Episode], t_obs: int, image_size: int, root: Path) -> dict:
+    """The recorder's writing of finished rollouts into a PNG dataset, as it writes them."""
+    start = time.perf_counter()
+    with batched_image_embedding():
+        dataset = LeRobotDataset.create("local/bench", DATASET_FPS, dataset_features(t_obs, image_size, False),
+                                        root=root, robot_type=ROBOT_TYPE, use_videos=False)
+        for rollout in tqdm(rollouts, desc="writing only", unit="episode"):
+            write_episode(dataset, rollout, sample_stride(DATASET_FPS, SENSOR_RATE_HZ), FUTURE_LENGTH)
+        dataset.finalize()
+    return {"episodes": len(rollouts), "frames": sum(len(r.frames) for r in rollouts),
+            "seconds": time.perf_counter() - start}
 
 
 def recording(task: str, episodes: int, image_size: int, seed: int, video: bool, root: Path) -> dict:
@@ -73,21 +94,26 @@ def main() -> None:
     args = parser.parse_args()
 
     results = {"task": args.task, "image_size": args.image_size}
-    results["simulator_only"] = with_rates(simulator_only(args.task, args.episodes, args.image_size, args.seed))
+    simulated, rollouts, t_obs = simulator_only(args.task, args.episodes, args.image_size, args.seed)
+    results["simulator_only"] = with_rates(simulated)
     with tempfile.TemporaryDirectory() as scratch:
+        results["writing_only"] = with_rates(writing_only(rollouts, t_obs, args.image_size, Path(scratch) / "written"))
         for video in (True, False):
             name = "video" if video else "no_video"
             root = Path(scratch) / name
             run = with_rates(recording(args.task, args.episodes, args.image_size, args.seed, video, root))
             run["getitem_ms"] = getitem_ms(root, args.items, args.seed)
             results[name] = run
+    serial_s = results["simulator_only"]["seconds"] + results["writing_only"]["seconds"]
+    results["serial_over_pipelined"] = serial_s / results["no_video"]["seconds"]
     print(json.dumps(results, indent=2))
     print(f"\n{args.task}, {args.image_size} px, {args.episodes} episodes")
     print(f"{'run':<16}{'episodes/min':>14}{'frames/s':>10}{'getitem ms':>12}")
-    for name in ("simulator_only", "video", "no_video"):
+    for name in ("simulator_only", "writing_only", "video", "no_video"):
         run = results[name]
         getitem = f"{run['getitem_ms']:.2f}" if "getitem_ms" in run else "-"
         print(f"{name:<16}{run['episodes_per_min']:>14.1f}{run['frames_per_s']:>10.1f}{getitem:>12}")
+    print(f"serial / pipelined (PNG): {results['serial_over_pipelined']:.2f}")
 
 
 if __name__ == "__main__":

@@ -1,5 +1,6 @@
 """ur5hrc-record and ur5hrc-annotate on the real simulator and expert, read back with LeRobot's loader."""
 
+import contextlib
 import json
 import subprocess
 import sys
@@ -143,16 +144,17 @@ def _config(root: Path, **overrides) -> record_module.RecordConfig:
 
 
 def _failing_after(monkeypatch, episodes: int, error: BaseException) -> None:
-    real_run_episode = record_module.run_episode
-    calls = []
+    """The recorder's simulated episodes raise `error` after `episodes` of them."""
+    real_simulated_episodes = record_module.simulated_episodes
 
-    def run_then_fail(*args, **kwargs):
-        calls.append(1)
-        if len(calls) > episodes:
-            raise error
-        return real_run_episode(*args, **kwargs)
+    def simulated_then_fail(*args, **kwargs):
+        with contextlib.closing(real_simulated_episodes(*args, **kwargs)) as simulated:
+            for count, item in enumerate(simulated):
+                if count == episodes:
+                    raise error
+                yield item
 
-    monkeypatch.setattr(record_module, "run_episode", run_then_fail)
+    monkeypatch.setattr(record_module, "simulated_episodes", simulated_then_fail)
 
 
 def test_an_exception_after_one_episode_leaves_a_loadable_video_dataset_that_resumes(tmp_path, monkeypatch):
@@ -314,3 +316,11 @@ def test_goal_label_is_where_the_phase_takes_the_tcp(dataset, manifest):
             np.testing.assert_allclose(episode["intent.goal"], episode["intent.goal"][:1].repeat(len(mask), 0))
             assert np.linalg.norm(episode["observation.state"][-1, 7:10] - episode["intent.goal"][-1]) < 0.05
     assert {0.0, 1.0} <= set(np.concatenate(masks).tolist())
+
+
+def test_a_failing_simulator_worker_names_its_error():
+    from lerobot_env_ur5hrc.recording.episode_workers import Attempt, WorkerError, simulated_episodes
+
+    attempts = [Attempt(task="RemoteHandover-v0", profile="sleepy", seed=0, action_noise=0.0, settle_steps=0)]
+    with pytest.raises(WorkerError, match="sleepy"):
+        list(simulated_episodes(attempts, image_size=32))

@@ -62,8 +62,9 @@ def test_a_root_that_cannot_be_made_is_one_line_of_error(tmp_path, capsys):
 def test_a_recording_that_fails_before_its_first_episode_leaves_no_folder(tmp_path, monkeypatch):
     def broken_renderer(*args, **kwargs):
         raise RuntimeError("no OpenGL")
+        yield
 
-    monkeypatch.setattr(record_module, "run_episode", broken_renderer)
+    monkeypatch.setattr(record_module, "simulated_episodes", broken_renderer)
     root = tmp_path / "never"
     config = record_module.RecordConfig(tasks=["RemoteHandover-v0"], episodes=1, root=root, repo_id="local/never",
                                         image_size=32, video=False)

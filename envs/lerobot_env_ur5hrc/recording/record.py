@@ -16,6 +16,8 @@ import shutil
 import signal
 import sys
 import time
+from collections.abc import Iterator
+from contextlib import closing
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -39,7 +41,8 @@ from .image_embedding import batched_image_embedding
 from .interrupts import Interrupted, interrupts_deferred, stop_signals_interrupt
 from .labels import future_labels, sample_stride
 from .manifest import MANIFEST_PATH, EpisodeRecord, RecordingManifest
-from .rollout import Episode, run_episode
+from .episode_workers import Attempt, simulated_episodes
+from .rollout import Episode
 from .simulators import MIXED_PROFILE, SimulatorPool, gym_id, human_profiles, profile_for_episode, task_name
 
 MAX_SETTLE_STEPS = 50  # 5 s at 10 Hz
@@ -236,20 +239,25 @@ def _keep_episode(dataset, manifest: RecordingManifest, episode: Episode, task: 
         manifest.next_attempt += 1
 
 
-def _record_episodes(config, dataset, manifest: RecordingManifest, simulators, summary: RecordSummary) -> None:
+def _attempts(config: RecordConfig, first: int, count: int) -> Iterator[Attempt]:
+    """Attempt i runs task i mod n with seed `config.seed` + i."""
+    for attempt in range(first, first + count):
+        seed = config.seed + attempt
+        yield Attempt(task=config.tasks[attempt % len(config.tasks)], seed=seed,
+                      profile=profile_for_episode(config.human_profile, seed), action_noise=config.action_noise,
+                      settle_steps=config.settle_steps)
+
+
+def _record_episodes(config, dataset, manifest: RecordingManifest, summary: RecordSummary) -> None:
     max_attempts = config.max_attempts or 3 * config.episodes
     start = time.perf_counter()
-    with tqdm(total=config.episodes, unit="episode", desc=f"recording {config.repo_id}", dynamic_ncols=True) as bar:
-        while summary.kept < config.episodes and summary.attempts < max_attempts:
-            attempt = manifest.next_attempt
-            task = config.tasks[attempt % len(config.tasks)]
-            seed = config.seed + attempt
-            profile = profile_for_episode(config.human_profile, seed)
-            episode = run_episode(*simulators.get(task, profile), seed=seed, action_noise=config.action_noise,
-                                  settle_steps=config.settle_steps)
+    episodes = simulated_episodes(_attempts(config, manifest.next_attempt, max_attempts), config.image_size)
+    with closing(episodes), tqdm(total=config.episodes, unit="episode", desc=f"recording {config.repo_id}",
+                                 dynamic_ncols=True) as bar:
+        for attempt, episode in episodes:
             keep = episode.success or config.keep_failed
             if keep:
-                _keep_episode(dataset, manifest, episode, task, profile, seed)
+                _keep_episode(dataset, manifest, episode, attempt.task, attempt.profile, attempt.seed)
                 summary.kept += 1
                 summary.frames += len(episode.frames)
             else:
@@ -266,6 +274,8 @@ def _record_episodes(config, dataset, manifest: RecordingManifest, simulators, s
                 refresh=not keep,
             )
             bar.update(int(keep))
+            if summary.kept == config.episodes:
+                break
     if summary.kept < config.episodes:
         print(f"warning: only {summary.kept} of {config.episodes} episodes kept in {max_attempts} attempts", file=sys.stderr)
 
@@ -278,15 +288,23 @@ def record(config: RecordConfig) -> RecordSummary:
         return _record(config)
 
 
+def _history_length(config: RecordConfig) -> int:
+    """T_obs, the length of the env's 100 Hz history windows."""
+    simulators = SimulatorPool(config.image_size)
+    try:
+        env, _ = simulators.get(config.tasks[0], profile_for_episode(config.human_profile, config.seed))
+        return env.observation_space["human"].shape[0]
+    finally:
+        simulators.close()
+
+
 def _record(config: RecordConfig) -> RecordSummary:
     summary = RecordSummary(root=Path(config.root))
-    simulators = SimulatorPool(config.image_size)
     dataset = None
     try:
-        first_env, _ = simulators.get(config.tasks[0], profile_for_episode(config.human_profile, config.seed))
-        dataset, manifest = _open_dataset(config, t_obs=first_env.observation_space["human"].shape[0])
+        dataset, manifest = _open_dataset(config, t_obs=_history_length(config))
         try:
-            _record_episodes(config, dataset, manifest, simulators, summary)
+            _record_episodes(config, dataset, manifest, summary)
         finally:
             with interrupts_deferred():
                 _finish(dataset, manifest, config)
@@ -296,8 +314,6 @@ def _record(config: RecordConfig) -> RecordSummary:
         if nothing_recorded and not config.resume and Path(config.root).exists():
             shutil.rmtree(config.root)  # leave no half-made folder that would block a rerun
         raise
-    finally:
-        simulators.close()
     if config.push_to_hub:
         dataset.push_to_hub(tags=CARD_TAGS, license=CARD_LICENSE, **card_fields(manifest, dataset.meta.features))
     return summary
