@@ -1,6 +1,6 @@
 """`idagc-report`: record -> train -> evaluate -> intent and pHRI comparisons -> report/index.md, results.json.
 
-    idagc-report --quick                    # CPU-sized, ~16-17 min on 2 idle cores
+    idagc-report --quick                    # CPU-sized, ~14-17 min on 2 idle cores
     idagc-report --size cpu --ablations     # IDAGC, ACT and the three ablations on 2 cores
     idagc-report --size full --device cuda  # the GPU-sized run, same stages
     idagc-report --size cpu --repeat-seeds 1001  # every method with seeds 1000 and 1001 only

@@ -27,6 +27,7 @@ from lerobot.datasets.lerobot_dataset import LeRobotDataset
 from tqdm import tqdm
 
 from .card import CARD_LICENSE, CARD_TAGS, card_fields, write_dataset_card
+from .episode_workers import Attempt, simulated_episodes
 from .features import (
     DATASET_FPS,
     FUTURE_KEY,
@@ -41,7 +42,6 @@ from .image_embedding import batched_image_embedding
 from .interrupts import Interrupted, interrupts_deferred, stop_signals_interrupt
 from .labels import future_labels, sample_stride
 from .manifest import MANIFEST_PATH, EpisodeRecord, RecordingManifest
-from .episode_workers import Attempt, simulated_episodes
 from .rollout import Episode
 from .simulators import MIXED_PROFILE, SimulatorPool, gym_id, human_profiles, profile_for_episode, task_name
 
