@@ -173,8 +173,8 @@ QUICK = RunSize(
             force_spectrogram=False, force_conv_channels=32, optimizer_lr=1e-3,
         ),
     },
-    # The HIE alone and the torch baselines' training are most of the intent stage (6 epochs took 2-3 of the
-    # 15 minutes): a demonstration here, the intent tables mean something from --size cpu up.
+    # The HIE alone and the torch baselines' training are most of the intent stage: a demonstration within
+    # the 15 minutes; the intent tables mean something from --size cpu up.
     intent_epochs=3,
     train_threads=2,  # the one training of the run: 2 threads update the model faster than 1
     parallel_evals=2,
