@@ -108,10 +108,20 @@ def select_action_ms(policy, obs: dict, calls: int, refresh: bool, desc: str) ->
     return times
 
 
-def worker(args) -> dict:
+def policy_and_batch(config, features: dict, stats: dict, raw: dict):
+    """The policy of `config` for these features (action out, the rest in), its preprocessor, and `raw`
+    through it."""
     from lerobot.configs.types import FeatureType
     from lerobot.policies.factory import get_policy_class, make_pre_post_processors
 
+    config.output_features = {k: f for k, f in features.items() if f.type is FeatureType.ACTION}
+    config.input_features = {k: f for k, f in features.items() if k not in config.output_features}
+    policy = get_policy_class(config.type)(config, dataset_stats=stats)
+    pre, _ = make_pre_post_processors(config, dataset_stats=stats)
+    return policy, pre, pre(dict(raw))
+
+
+def worker(args) -> dict:
     import lerobot_policy_idagc  # noqa: F401  (registers idagc)
 
     torch.set_num_threads(args.threads)
@@ -123,11 +133,7 @@ def worker(args) -> dict:
                                             config.action_delta_indices)
     else:
         features, stats, raw = random_contract_data(args.batch_size, config.chunk_size)
-    config.output_features = {k: f for k, f in features.items() if f.type is FeatureType.ACTION}
-    config.input_features = {k: f for k, f in features.items() if k not in config.output_features}
-    policy = get_policy_class(config.type)(config, dataset_stats=stats)
-    pre, _ = make_pre_post_processors(config, dataset_stats=stats)
-    batch = pre(dict(raw))
+    policy, pre, batch = policy_and_batch(config, features, stats, raw)
 
     optimizer = torch.optim.AdamW(policy.get_optim_params(), lr=1e-4)
     policy.train()

@@ -9,25 +9,19 @@ import time
 from pathlib import Path
 
 import torch
-from lerobot.configs.types import FeatureType
-from lerobot.policies.factory import get_policy_class, make_pre_post_processors
 
 from idagc_bench.sizes import CPU
 from lerobot_policy_idagc import IDAGCConfig
 from lerobot_policy_idagc.encoders import vision
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[4] / "benchmarks"))
-from policy_speed import dataset_data  # noqa: E402
+from policy_speed import dataset_data, policy_and_batch  # noqa: E402
 
 torch.set_num_threads(1)
 torch.manual_seed(0)
 config = IDAGCConfig(device="cpu", **CPU.overrides["idagc"])
 features, stats, raw = dataset_data(sys.argv[1], "local/ur5hrc_report", 24, config.action_delta_indices)
-config.output_features = {k: f for k, f in features.items() if f.type is FeatureType.ACTION}
-config.input_features = {k: f for k, f in features.items() if k not in config.output_features and k.startswith("observation.")}
-policy = get_policy_class(config.type)(config, dataset_stats=stats)
-pre, _ = make_pre_post_processors(config, dataset_stats=stats)
-batch = pre(dict(raw))
+policy, _, batch = policy_and_batch(config, features, stats, raw)
 opt = torch.optim.AdamW(policy.get_optim_params(), lr=1e-4)
 
 
