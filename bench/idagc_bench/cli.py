@@ -33,8 +33,7 @@ from .intent_data import episode_profiles, read_manifest, split_episodes
 from .results import SEEDED_ROW, build_results, commit, markdown_success_table, write_results
 from .runner import Runner, StageFailed
 from .sizes import (ABLATIONS, HELD_OUT_LETTER_ROW, METHODS, PAPER_ACTING_FLAGS, PAPER_ACTING_ROW, SIZES, TRAIN_SEED,
-                    WRITING, RunSize,
-                    seed_row, slug)
+                    WRITING, RunSize, seed_row, slug, train_command)
 from .train_log import parse_train_log
 
 REPO_ID = "local/ur5hrc_report"
@@ -132,7 +131,7 @@ def stage_train(runner: Runner, size: RunSize, out: Path, root: Path, method: st
             step = _saved_step(checkpoint, config)
             if step < size.train_steps:
                 runner.run(f"resume_{slug(row)}_from_{step}", [
-                    "lerobot-train", f"--config_path={checkpoint / 'train_config.json'}", "--resume=true",
+                    train_command(method), f"--config_path={checkpoint / 'train_config.json'}", "--resume=true",
                 ], threads=threads, log=f"train_{slug(row)}", append=True)
                 _keep_curve_checkpoints(run_dir, size)
             return checkpoint
@@ -141,7 +140,7 @@ def stage_train(runner: Runner, size: RunSize, out: Path, root: Path, method: st
                                          f"{size.train_steps}", 0.0)
     _drop_results_of(out, method, seed)  # also a run that saved no checkpoint: lerobot-train wants a new dir
     runner.run(f"train_{slug(row)}", [
-        "lerobot-train", *size.train_flags(method), f"--dataset.repo_id={REPO_ID}", f"--dataset.root={root}",
+        train_command(method), *size.train_flags(method), f"--dataset.repo_id={REPO_ID}", f"--dataset.root={root}",
         f"--dataset.episodes=[{','.join(map(str, train_episodes))}]",
         "--dataset.use_imagenet_stats=false", f"--output_dir={run_dir}", f"--steps={size.train_steps}",
         f"--batch_size={size.batch_size}", "--num_workers=0" if device == "cpu" else "--num_workers=4",

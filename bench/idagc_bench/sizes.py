@@ -20,10 +20,19 @@ METHODS = {
              "--policy.use_mode_head=false", "--policy.extras.use_track_token=false",
              "--policy.acting.intent_setpoint_lookahead_s=null", "--policy.acting.compliance_stiffness=null",
              "--policy.acting.newest_chunk_in_physical=false", "--policy.extras.goal_weight=0"],
-    # LeRobot's ACT, with IDAGC's chunk and ensembling; no ImageNet weights offline.
+    # LeRobot's ACT, with IDAGC's chunk and ensembling; no ImageNet weights offline, so its ResNet trains its
+    # BatchNorm (TRAIN_COMMANDS).
     "ACT": ["--policy.type=act", "--policy.pretrained_backbone_weights=null", "--policy.chunk_size=10",
             "--policy.n_action_steps=1", "--policy.temporal_ensemble_coeff=0.01"],
 }
+
+
+# The command that trains a method where it is not `lerobot-train`; every method evaluates with `lerobot-eval`.
+TRAIN_COMMANDS = {"ACT": "idagc-train-act"}
+
+
+def train_command(method: str) -> str:
+    return TRAIN_COMMANDS.get(method, "lerobot-train")
 
 
 ABLATIONS = ("BAKU", "IDAGC no HIE", "IDAGC no force", "IDAGC without FiLM")
