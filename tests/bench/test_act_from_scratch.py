@@ -37,3 +37,15 @@ def test_act_from_scratch_trains_batchnorm_and_stock_lerobot_runs_the_checkpoint
     with torch.no_grad():
         torch.testing.assert_close(stock.model.backbone(images)["feature_map"],
                                    trained.model.backbone(images)["feature_map"])
+
+
+def test_the_report_and_the_libero_table_train_act_through_it_and_the_rest_with_lerobot_train(tmp_path):
+    from idagc_bench.libero import table1
+    from idagc_bench.sizes import METHODS, train_command
+
+    assert train_command("ACT") == "idagc-train-act"
+    assert {train_command(m) for m in METHODS if m != "ACT"} == {"lerobot-train"}
+    commands = {row: table1.train_command(row, "libero_90", table1.CPU, tmp_path, tmp_path / row, 1000)[0]
+                for row in table1.ROWS}
+    assert Path(commands["ACT"]).name == "idagc-train-act"
+    assert {Path(c).name for row, c in commands.items() if row != "ACT"} == {"lerobot-train"}

@@ -22,7 +22,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..sizes import METHODS, policy_flags, slug, train_command
+from .. import sizes
+from ..sizes import METHODS, policy_flags, slug
 
 # The flags a LIBERO dataset needs on top of a method's: its actions are OSC deltas, not EE poses (no state
 # anchors, so no goal relative to the EE either), and it runs at 20 Hz.
@@ -98,7 +99,7 @@ def train_command(row: str, suite: str, size: Table1Size, data: Path, out: Path,
     flags = list(ROWS[row])
     if "--policy.type=idagc" in flags:
         flags += list(size.model)
-    return [_bin(train_command(row)), *flags, f"--dataset.repo_id=local/libero_scripted_{suite}", f"--dataset.root={data}",
+    return [_bin(sizes.train_command(row)), *flags, f"--dataset.repo_id=local/libero_scripted_{suite}", f"--dataset.root={data}",
             "--dataset.use_imagenet_stats=false", f"--output_dir={out}", f"--steps={size.train_steps}",
             f"--batch_size={size.batch_size}", "--num_workers=0", f"--save_freq={size.train_steps}",
             f"--log_freq={max(1, min(200, size.train_steps))}", "--policy.push_to_hub=false",
