@@ -4,8 +4,9 @@ seeds and episodes), and the interval of the difference B - A.
     python ab_table.py ARM_A ARM_B
 
 An arm is a report's OUT folder (its lerobot-eval outputs), or a JSON file {row: {task: [[0/1 per episode]
-per seed]}} with row "" for IDAGC and "held-out letter" (`--export OUT FILE` writes one from an OUT folder,
-so an arm outlives the machine its checkpoints were on).
+per seed]}} with row "" for IDAGC and "held-out letter" (`--export OUT FILE [SEED ...]` writes one from an
+OUT folder, of training seeds 1000, 1001, 1002 or those given, so an arm outlives the machine its checkpoints
+were on).
 """
 import json
 import sys
@@ -16,25 +17,25 @@ import numpy as np
 from idagc_bench.results import bootstrap_interval, bootstrap_means
 
 TASKS = ("PHRIObstacle-v0", "RemoteHandover-v0", "GuidedPlace-v0", "WritingAssist-v0")
-ROWS = {"": ("idagc", "idagc_seed_1001", "idagc_seed_1002"),
-        "held-out letter": ("idagc_held_out_letter", "idagc_held_out_letter_seed_1001", "idagc_held_out_letter_seed_1002")}
+SEEDS = (1000, 1001, 1002)
+ROWS = {"": "idagc", "held-out letter": "idagc_held_out_letter"}  # row -> the report's run name of seed 1000
 
 
-def episodes(out: Path, run: str, task: str) -> list[float] | None:
-    info = out / "eval" / run / task / "eval_info.json"
+def episodes(out: Path, run: str, seed: int, task: str) -> list[int] | None:
+    info = out / "eval" / (run if seed == SEEDS[0] else f"{run}_seed_{seed}") / task / "eval_info.json"
     if not info.is_file():
         return None
-    return [float(s) for s in json.loads(info.read_text())["per_task"][0]["metrics"]["successes"]]
+    return [int(s) for s in json.loads(info.read_text())["per_task"][0]["metrics"]["successes"]]
 
 
-def load_arm(path: Path) -> dict:
+def load_arm(path: Path, seeds: tuple[int, ...] = SEEDS) -> dict:
     """{row: {task: [episodes per seed]}}, only the tasks every seed of the row was evaluated on."""
     if path.is_file():
         return json.loads(path.read_text())
     arm = {}
-    for label, runs in ROWS.items():
+    for label, run in ROWS.items():
         for task in TASKS:
-            per_seed = [episodes(path, run, task) for run in runs]
+            per_seed = [episodes(path, run, seed, task) for seed in seeds]
             if all(e is not None for e in per_seed):
                 arm.setdefault(label, {})[task] = per_seed
     return arm
@@ -47,7 +48,7 @@ def difference_interval(a: list[np.ndarray], b: list[np.ndarray]) -> list[float]
 
 
 if sys.argv[1] == "--export":
-    Path(sys.argv[3]).write_text(json.dumps(load_arm(Path(sys.argv[2]))) + "\n")
+    Path(sys.argv[3]).write_text(json.dumps(load_arm(Path(sys.argv[2]), tuple(map(int, sys.argv[4:])) or SEEDS)) + "\n")
     sys.exit(0)
 arm_a, arm_b = (load_arm(Path(p)) for p in sys.argv[1:3])
 print("| task | A seeds | A mean [95 %] | B seeds | B mean [95 %] | B - A [95 %] |\n|---|---|---|---|---|---|")
