@@ -8,7 +8,7 @@ a BatchNorm2d computes what a FrozenBatchNorm2d holding its statistics does, and
 non-strictly, so the stock `lerobot-eval` runs the checkpoint as trained.
 
 Chunk reads are column-only, as in IDAGC's training (`lerobot_policy_idagc.lerobot_compat`): the same
-tensors, read in about half the time, so the two train at a like cost per step.
+tensors without decoding every chunk row's camera images, so the two pay a like data cost per step.
 """
 
 import sys

@@ -1,6 +1,7 @@
 """lerobot-eval (LeRobot's own, no patch) of one saved training step of a CPU-size run, 50 episodes per task
-through the report's eval stage, two tasks at a time (the step-2400 runs: one at a time, two such runs side by side); writes OUT/step_STEP.json in ab_table.py's arm format ({"": {task: [[0/1
-per episode]]}}) and prints each task's success and progress.
+through the report's eval stage, two tasks at a time (the step-2400 runs: one at a time, two such runs side
+by side); writes OUT/step_STEP.json in ab_table.py's arm format ({"": {task: [[0/1 per episode]]}}) and
+prints each task's success and progress.
 
     python eval_step.py OUT RUN_DIR STEP ROW
 """
