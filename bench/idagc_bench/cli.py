@@ -4,6 +4,7 @@
     idagc-report --size cpu --ablations     # IDAGC, ACT and the three ablations on 2 cores
     idagc-report --size full --device cuda  # the GPU-sized run, same stages
     idagc-report --size cpu --repeat-seeds 1001  # every method with seeds 1000 and 1001 only
+    idagc-report --size cpu --kept-runs docs/results/cpu/runs  # spread over sessions: commit DIR each time
 
 Every stage is a real CLI call (`ur5hrc-record`, `lerobot-train`,
 `lerobot-eval`) or an in-process evaluation, logged in OUT/commands.json with
@@ -27,7 +28,7 @@ from pathlib import Path
 import numpy as np
 from tqdm.auto import tqdm
 
-from . import plots
+from . import kept_runs, plots
 from .baselines.oracle import ORACLE_NAME as ORACLE_ROW
 from .intent_data import episode_profiles, read_manifest, split_episodes
 from .results import SEEDED_ROW, build_results, commit, markdown_success_table, write_results
@@ -207,32 +208,51 @@ def _train_and_evaluate(runner: Runner, size: RunSize, out: Path, root: Path, sp
     return checkpoint, rows
 
 
-def stage_methods(runner: Runner, size: RunSize, out: Path, root: Path, split: dict,
-                  device: str) -> tuple[dict, dict]:
-    """Train and evaluate every method with every training seed: ({row: checkpoint}, {row: results}).
+def stage_methods(runner: Runner, size: RunSize, out: Path, root: Path, split: dict, device: str,
+                  kept: Path | None = None) -> tuple[dict, dict, dict]:
+    """Train and evaluate every method with every training seed: ({row: checkpoint}, {row: results},
+    {row: the kept file it was taken from}).
 
     On CPU, `size.parallel_runs` runs go side by side, one thread each: two single-threaded trainings on 2
-    cores finish sooner than the same two one after the other on two threads.
+    cores finish sooner than the same two one after the other on two threads. With `kept` (a directory,
+    kept_runs), a repeated seed's run is taken from there while its fingerprint matches, and kept there once
+    it has been evaluated; those runs go first, so a report stopped early has kept as many as it could.
     """
     runs = [(method, seed) for method in size.methods for seed in size.train_seeds]
     parallel = size.parallel_runs if device == "cpu" else 1
     threads = 1 if parallel > 1 else None
+    taken_from = {}
+
+    def run(method: str, seed: int) -> tuple[Path | None, dict]:
+        if kept is None or not kept_runs.keepable(seed):
+            return _train_and_evaluate(runner, size, out, root, split, method, seed, device, threads)
+        expected = kept_runs.fingerprint(size, method, seed, split["train_episodes"])
+        rows, why = kept_runs.load(kept, method, seed, expected)
+        runner.note(f"kept_{slug(seed_row(method, seed))}", f"{'taken from' if rows else 'trained:'} {why}", 0.0)
+        if rows is not None:
+            taken_from.update(dict.fromkeys(rows, why))
+            return None, rows
+        checkpoint, rows = _train_and_evaluate(runner, size, out, root, split, method, seed, device, threads)
+        kept_runs.save(kept, method, seed, expected, rows)
+        return checkpoint, rows
+
     checkpoints, evaluations = {}, {}
     with ThreadPoolExecutor(max_workers=parallel) as pool, \
             tqdm(total=len(runs), desc="train + eval", unit="run", leave=False) as bar:
-        futures = [pool.submit(_train_and_evaluate, runner, size, out, root, split, method, seed, device, threads)
-                   for method, seed in runs]
+        futures = {r: pool.submit(run, *r) for r in sorted(runs, key=lambda r: r[1] == TRAIN_SEED)}
         try:
-            for future in as_completed(futures):
+            for future in as_completed(futures.values()):
                 future.result()
                 bar.update()
         except BaseException:
             pool.shutdown(wait=True, cancel_futures=True)  # the runs under way end; none starts after a failure
             raise
-    for (method, seed), future in zip(runs, futures):
-        checkpoints[seed_row(method, seed)], rows = future.result()
+    for method, seed in runs:  # the table's order: each method's seeds together
+        checkpoint, rows = futures[method, seed].result()
+        if checkpoint is not None:
+            checkpoints[seed_row(method, seed)] = checkpoint
         evaluations.update(rows)
-    return checkpoints, evaluations
+    return checkpoints, evaluations, taken_from
 
 
 def stage_curve(runner: Runner, size: RunSize, out: Path, checkpoint: Path, device: str) -> list[dict]:
@@ -468,7 +488,8 @@ three off."""
 
 
 def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, evaluations: dict, intent: dict,
-                 phri: dict, curve: list[dict], writing: dict) -> Path:
+                 phri: dict, curve: list[dict], writing: dict, taken_from: dict | None = None) -> Path:
+    """`taken_from`: {row: the kept file (kept_runs) it was taken from} for rows not trained by this run."""
     from lerobot_env_ur5hrc.tasks import TASKS as TASK_RULES
 
     from .intent_eval import held_out_slice, ratio_to_best_baseline
@@ -482,7 +503,8 @@ def write_report(report_dir: Path, out: Path, size: RunSize, root: Path, evaluat
         plots.loss_curve(train_rows, report_dir / "train_loss.png")
     plots.success_curve(curve, report_dir / "success_curve.png")
     intent = {**intent, "headroom": _headroom(intent)}  # computed from the rows, so never stale in a cache
-    results = build_results(size, evaluations, intent, phri, TRAIN_SEED, curve, writing=writing)
+    results = build_results(size, evaluations, intent, phri, TRAIN_SEED, curve, writing=writing,
+                            taken_from=taken_from)
     success, progress = ({m: {t: r[key] for t, r in per_task.items()} for m, per_task in evaluations.items()}
                          for key in ("success", "progress"))
     stage_rows = [{"task": t.removesuffix("-v0"), "stages": " → ".join(TASK_RULES[t.removesuffix("-v0")].stages)}
@@ -557,7 +579,7 @@ acting in physical interaction as the paper does, on the temporal ensemble of th
 
 Mean over IDAGC's training seeds with a 95 % interval (bootstrap over seeds, then episodes within each seed),
 each seed's value in brackets. Two rows differ where their intervals do not overlap.
-
+{_kept_section(taken_from)}
 {markdown_success_table(results)}
 ![success](success.png)
 
@@ -659,6 +681,14 @@ Per profile:
     return path
 
 
+def _kept_section(taken_from: dict | None) -> str:
+    if not taken_from:
+        return ""
+    lines = "\n".join(f"- {row}: {why}" for row, why in taken_from.items())
+    return (f"\nRows not trained by this run: taken from runs kept earlier with the same code, data and flags "
+            f"(`--kept-runs`):\n{lines}\n")
+
+
 def _baselines(rows: list[dict]) -> list[str]:
     """The methods of the intent rows that are baselines: not the HIE rows, not the privileged oracle."""
     return sorted({r["method"] for r in rows} - {INTENT_ROW, HIE_ALONE_ROW, ORACLE_ROW})
@@ -732,6 +762,10 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--repeat-seeds", type=_seed_list, default=None, metavar="N,N",
                         help=f"also train every method with these lerobot-train seeds (the first run's is "
                              f"{TRAIN_SEED}), each its own row, and report the spread over seeds")
+    parser.add_argument("--kept-runs", type=Path, default=None, metavar="DIR",
+                        help="keep each finished run of a repeated seed in DIR (small JSON files; commit them) and "
+                             "take it from there, instead of training again, while its code, data and flags are "
+                             "unchanged: a report larger than one session spreads over several")
     parser.add_argument("--fresh", action="store_true", help="delete the work directory first")
     return parser
 
@@ -768,8 +802,8 @@ def main(argv: list[str] | None = None) -> int:
         try:
             root = stage("record", stage_record, runner, size, out)
             split = stage("split", stage_split, runner, size, out, root)
-            checkpoints, evaluations = stage("train + eval", stage_methods, runner, size, out, root, split,
-                                             args.device)
+            checkpoints, evaluations, taken_from = stage("train + eval", stage_methods, runner, size, out, root,
+                                                         split, args.device, args.kept_runs)
             checkpoint = checkpoints[INTENT_METHOD]
             curve = stage("curve", stage_curve, runner, size, out, checkpoint, args.device)
             curve += [{"step": size.train_steps, "task": t, "success": r["success"], "episodes": r["episodes"]}
@@ -782,7 +816,7 @@ def main(argv: list[str] | None = None) -> int:
             phri = stage("pHRI", stage_phri, runner, size, out, checkpoint, args.device)
             writing = stage("writing", stage_writing, runner, size, out, checkpoints, args.device)
             path = stage("write", write_report, args.report_dir, out, size, root, evaluations, intent, phri, curve,
-                         writing)
+                         writing, taken_from)
         except StageFailed as err:
             print(f"idagc-report: {err}", file=sys.stderr)
             return 1

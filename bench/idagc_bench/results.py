@@ -80,8 +80,9 @@ def success_by_method(evaluations: dict, train_seed: int) -> dict:
 
 
 def build_results(size, evaluations: dict, intent: dict, phri: dict, train_seed: int, curve: list[dict],
-                  command: list[str] | None = None, writing: dict | None = None) -> dict:
-    """`writing`: stage_writing's result; its rows are [] where the stage was skipped."""
+                  command: list[str] | None = None, writing: dict | None = None, taken_from: dict | None = None) -> dict:
+    """`writing`: stage_writing's result; its rows are [] where the stage was skipped. `taken_from`: {row: the
+    kept run it was taken from} for rows this run did not train (idagc-report --kept-runs)."""
     return {
         "schema_version": SCHEMA_VERSION,
         "commit": commit(),
@@ -90,6 +91,7 @@ def build_results(size, evaluations: dict, intent: dict, phri: dict, train_seed:
         "seeds": {"train": [train_seed, *size.repeat_seeds], "eval_from": size.eval_seed,
                   "record_from": size.record_seed},
         "success": success_by_method(evaluations, train_seed),
+        "kept_runs": taken_from or {},
         "curve": curve,
         "intent": [{"method": r["method"], "slice": r["slice"], "frames": r["frames"],
                     **{k: r[k] for k in INTENT_METRICS if k in r}} for r in intent["rows"]],

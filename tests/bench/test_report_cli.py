@@ -28,7 +28,7 @@ def smoke_report(tmp_path_factory):
     work = tmp_path_factory.mktemp("report")
     result = subprocess.run(
         [str(BIN / "idagc-report"), "--size", "smoke", "--out", str(work / "out"), "--report-dir", str(work / "report"),
-         *REPEAT_SEEDS], capture_output=True, text=True, timeout=1200,
+         *REPEAT_SEEDS, "--kept-runs", str(work / "kept")], capture_output=True, text=True, timeout=1200,
     )
     assert result.returncode == 0, result.stderr[-4000:]
     return work
@@ -239,3 +239,31 @@ def test_an_interrupted_training_resumes_from_its_last_checkpoint(smoke_report, 
     assert state["step"] == 4 and (checkpoint / "model.safetensors").is_file()
     (entry,) = json.loads((out / "commands.json").read_text())
     assert entry["stage"] == "resume_idagc_seed_1001_from_2" and "--resume=true" in entry["command"]
+
+
+def test_a_kept_run_is_taken_instead_of_trained_again(smoke_report, tmp_path):
+    """The next session's report (a fresh work dir, the kept files from git) trains only TRAIN_SEED's run."""
+    import shutil
+    from dataclasses import replace
+
+    from idagc_bench import cli, sizes
+    from idagc_bench.runner import Runner
+
+    kept = smoke_report / "kept"
+    assert sorted(p.name for p in kept.iterdir()) == ["idagc_seed_1001.json"]  # TRAIN_SEED's checkpoint is read later
+    results = json.loads((smoke_report / "report" / "results.json").read_text())
+    assert results["kept_runs"] == {}  # the first report trained everything itself
+    out = tmp_path / "out"
+    shutil.copytree(smoke_report / "out", out, symlinks=True, ignore=shutil.ignore_patterns("*seed_1001*"))
+    (out / "commands.json").unlink()
+    size = replace(sizes.SMOKE, repeat_seeds=(1001,))
+    split = json.loads((out / "split.json").read_text())
+    checkpoints, evaluations, taken_from = cli.stage_methods(Runner(out), size, out, out / "data", split, "cpu",
+                                                             kept)
+    assert set(checkpoints) == {"IDAGC"} and not (out / "train" / "idagc_seed_1001").exists()
+    assert evaluations["IDAGC (seed 1001)"] == json.loads((kept / "idagc_seed_1001.json").read_text())["rows"][
+        "IDAGC (seed 1001)"]
+    assert list(evaluations)[:2] == ["IDAGC", "IDAGC, paper acting"]  # each method's rows in the table's order
+    assert set(taken_from) == {"IDAGC (seed 1001)", "IDAGC, paper acting (seed 1001)", "IDAGC, held-out letter (seed 1001)"}
+    stages = [c["stage"] for c in json.loads((out / "commands.json").read_text())]
+    assert "kept_idagc_seed_1001" in stages and not any(s.startswith(("train_", "eval_")) for s in stages)

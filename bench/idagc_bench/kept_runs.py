@@ -1,0 +1,103 @@
+"""Finished training runs kept as small JSON files that can be committed (`idagc-report --kept-runs DIR`).
+
+A CPU report trains nine runs of about an hour; a machine that keeps nothing but git between sessions never
+holds them all. Each run's evaluation (per-episode outcomes) is kept here with what it depends on: the
+training and evaluation flags, the seed, the train episodes, the recording's parameters and a hash of the
+source code and versions it ran with. A later report takes it instead of training again only while all of
+that is unchanged, and says which kept file it used; a change to the simulator or the policy retrains.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import json
+import time
+from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
+
+from .results import commit
+from .sizes import PAPER_ACTING_FLAGS, TRAIN_SEED, WRITING, RunSize, seed_row, slug, train_command
+
+ENV_PACKAGE = "lerobot_env_ur5hrc"  # records the data and runs every evaluation
+# The code a policy type's training runs besides LeRobot: IDAGC's whole package; for LeRobot's ACT, the
+# bench's from-scratch patch and the column-only reads it borrows from the plugin.
+POLICY_SOURCES = {"idagc": ("lerobot_policy_idagc",),
+                  "act": ("idagc_bench.act_from_scratch", "lerobot_policy_idagc.lerobot_compat")}
+VERSIONS = ("lerobot", "torch", "mujoco", "numpy")
+
+
+def source_hash(module: str) -> str:
+    """sha256 over a module's .py files (a package's, recursively), by path relative to it and content."""
+    spec = importlib.util.find_spec(module)
+    if spec is None or spec.origin is None:
+        raise ModuleNotFoundError(f"cannot hash the source of {module!r}: it is not importable")
+    origin = Path(spec.origin)
+    root = origin.parent if spec.submodule_search_locations else origin
+    files = sorted(root.rglob("*.py")) if root.is_dir() else [root]
+    digest = hashlib.sha256()
+    for path in files:
+        digest.update(str(path.relative_to(root.parent)).encode() + b"\0" + path.read_bytes() + b"\0")
+    return digest.hexdigest()
+
+
+def _version(package: str) -> str:
+    try:
+        return version(package)
+    except PackageNotFoundError:
+        return "absent"
+
+
+def fingerprint(size: RunSize, method: str, seed: int, train_episodes: list[int]) -> dict:
+    """Everything a run's evaluation depends on, as plain JSON; two runs with equal fingerprints are the
+    same experiment (the recording and the evaluation's env seeds are deterministic)."""
+    flags = size.train_flags(method)
+    policy_type = flags[0].split("=", 1)[1]
+    return {
+        "train": {"command": train_command(method), "flags": flags, "steps": size.train_steps,
+                  "batch_size": size.batch_size, "seed": seed, "episodes": train_episodes},
+        "eval": {"tasks": list(size.tasks), "episodes": size.eval_episodes, "seed": size.eval_seed,
+                 "episode_length": size.eval_episode_length, "image_size": size.image_size,
+                 "paper_acting_flags": list(PAPER_ACTING_FLAGS) if size.acting_ablations else None,
+                 "held_out_letter": size.held_out_letter if WRITING in size.tasks else None},
+        "record": {"tasks": list(size.recorded_tasks), "episodes_per_task": size.episodes_per_task,
+                   "seed": size.record_seed, "image_size": size.image_size, "action_noise": size.action_noise,
+                   "settle_steps": size.settle_steps, "video": size.video},
+        "code": {m: source_hash(m) for m in (ENV_PACKAGE, *POLICY_SOURCES.get(policy_type, (policy_type,)))},
+        "versions": {p: _version(p) for p in VERSIONS},
+    }
+
+
+def path_of(kept: Path, method: str, seed: int) -> Path:
+    return kept / f"{slug(seed_row(method, seed))}.json"
+
+
+def keepable(seed: int) -> bool:
+    """Only the repeated seeds: the later stages (training curve, intent, pHRI, writing) read the checkpoints
+    of TRAIN_SEED's runs, so those always train where the report runs."""
+    return seed != TRAIN_SEED
+
+
+def load(kept: Path, method: str, seed: int, expected: dict) -> tuple[dict | None, str]:
+    """(rows, why): the kept rows of this run where its fingerprint equals `expected`, else None and the
+    fingerprint's parts that differ (or that nothing is kept)."""
+    path = path_of(kept, method, seed)
+    if not path.is_file():
+        return None, f"nothing kept at {path}"
+    entry = json.loads(path.read_text())
+    differ = sorted(k for k in {*expected, *entry["fingerprint"]} if entry["fingerprint"].get(k) != expected.get(k))
+    if differ:
+        return None, f"{path} was measured with other {', '.join(differ)}"
+    return entry["rows"], f"{path}, measured at {entry['commit'][:12]} on {entry['measured_utc']}"
+
+
+def save(kept: Path, method: str, seed: int, expected: dict, rows: dict) -> Path:
+    """Keep one finished run's rows ({row: stage_eval's results}) under its fingerprint."""
+    kept.mkdir(parents=True, exist_ok=True)
+    path = path_of(kept, method, seed)
+    entry = {"method": method, "seed": seed, "commit": commit(),
+             "measured_utc": time.strftime("%Y-%m-%d %H:%M", time.gmtime()), "fingerprint": expected, "rows": rows}
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(json.dumps(entry, indent=1) + "\n")
+    tmp.replace(path)  # a report killed mid-write leaves the old file or none, never half of one
+    return path
