@@ -228,7 +228,7 @@ def stage_methods(runner: Runner, size: RunSize, out: Path, root: Path, split: d
             return _train_and_evaluate(runner, size, out, root, split, method, seed, device, threads)
         expected = kept_runs.fingerprint(size, method, seed, split["train_episodes"])
         rows, why = kept_runs.load(kept, method, seed, expected)
-        runner.note(f"kept_{slug(seed_row(method, seed))}", f"{'taken from' if rows else 'trained:'} {why}", 0.0)
+        runner.note(f"kept_{slug(seed_row(method, seed))}", f"{'taken from' if rows is not None else 'trained:'} {why}", 0.0)
         if rows is not None:
             taken_from.update(dict.fromkeys(rows, why))
             return None, rows

@@ -85,10 +85,22 @@ def load(kept: Path, method: str, seed: int, expected: dict) -> tuple[dict | Non
     if not path.is_file():
         return None, f"nothing kept at {path}"
     entry = json.loads(path.read_text())
-    differ = sorted(k for k in {*expected, *entry["fingerprint"]} if entry["fingerprint"].get(k) != expected.get(k))
+    differ = _differences(entry["fingerprint"], expected)
     if differ:
         return None, f"{path} was measured with other {', '.join(differ)}"
     return entry["rows"], f"{path}, measured at {entry['commit'][:12]} on {entry['measured_utc']}"
+
+
+def _differences(kept: dict, expected: dict) -> list[str]:
+    """The fingerprint's entries that differ, named part.entry (`train.steps`, `code.lerobot_env_ur5hrc`)."""
+    differ = []
+    for part in sorted({*kept, *expected}):
+        a, b = kept.get(part), expected.get(part)
+        if isinstance(a, dict) and isinstance(b, dict):
+            differ += [f"{part}.{k}" for k in sorted({*a, *b}) if a.get(k) != b.get(k)]
+        elif a != b:
+            differ.append(part)
+    return differ
 
 
 def save(kept: Path, method: str, seed: int, expected: dict, rows: dict) -> Path:

@@ -35,11 +35,13 @@ def test_a_run_is_taken_back_only_with_its_own_fingerprint(tmp_path):
     rows, why = kept_runs.load(tmp_path, "ACT", 1001, expected)
     assert rows == ROWS and str(path) in why
 
-    for changed, part in [(kept_runs.fingerprint(replace(CPU, train_steps=2400), "ACT", 1001, [0, 1, 2]), "train"),
-                          (kept_runs.fingerprint(CPU, "ACT", 1001, [0, 1]), "train"),
-                          (kept_runs.fingerprint(replace(CPU, settle_steps=0), "ACT", 1001, [0, 1, 2]), "record"),
-                          (kept_runs.fingerprint(replace(CPU, eval_episodes=20), "ACT", 1001, [0, 1, 2]), "eval"),
-                          ({**expected, "code": {**expected["code"], "lerobot_env_ur5hrc": "0" * 64}}, "code")]:
+    for changed, part in [
+            (kept_runs.fingerprint(replace(CPU, train_steps=2400), "ACT", 1001, [0, 1, 2]), "train.steps"),
+            (kept_runs.fingerprint(CPU, "ACT", 1001, [0, 1]), "train.episodes"),
+            (kept_runs.fingerprint(replace(CPU, settle_steps=0), "ACT", 1001, [0, 1, 2]), "record.settle_steps"),
+            (kept_runs.fingerprint(replace(CPU, eval_episodes=20), "ACT", 1001, [0, 1, 2]), "eval.episodes"),
+            ({**expected, "code": {**expected["code"], "lerobot_env_ur5hrc": "0" * 64}}, "code.lerobot_env_ur5hrc"),
+            ({**expected, "versions": "other"}, "versions")]:
         rows, why = kept_runs.load(tmp_path, "ACT", 1001, changed)
         assert rows is None and why.endswith(f"measured with other {part}")
     assert kept_runs.load(tmp_path, "ACT", 1002, expected)[0] is None  # another seed is another run
