@@ -24,6 +24,7 @@ import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import replace
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 from tqdm.auto import tqdm
@@ -31,7 +32,7 @@ from tqdm.auto import tqdm
 from . import kept_runs, plots
 from .baselines.oracle import ORACLE_NAME as ORACLE_ROW
 from .intent_data import episode_profiles, read_manifest, split_episodes
-from .results import SEEDED_ROW, build_results, commit, markdown_success_table, write_results
+from .results import build_results, commit, markdown_success_table, write_results
 from .runner import Runner, StageFailed
 from .sizes import (ABLATIONS, HELD_OUT_LETTER_ROW, METHODS, PAPER_ACTING_FLAGS, PAPER_ACTING_ROW, SIZES, TRAIN_SEED,
                     WRITING, RunSize, seed_row, slug, train_command)
@@ -91,8 +92,8 @@ def _drop_results_of(out: Path, method: str, seed: int) -> None:
     stale = [out / "train" / slug(seed_row(method, seed)), *(out / "eval" / slug(seed_row(r, seed)) for r in rows)]
     if method == INTENT_METHOD and seed == TRAIN_SEED:  # the curve, Table II and Fig. 5 read this checkpoint
         stale += [*(out / "eval").glob(f"{slug(INTENT_METHOD)}_at_step_*"), out / "intent.json", out / "phri.json"]
-    if seed == TRAIN_SEED:  # the writing comparison reads every method's run of this seed
-        stale.append(out / "writing.json")
+    if seed == TRAIN_SEED:  # its WritingAssist episodes
+        stale.append(out / "writing" / f"{slug(method)}.json")
     for path in stale:
         if path.is_dir():
             shutil.rmtree(path)
@@ -208,15 +209,22 @@ def _train_and_evaluate(runner: Runner, size: RunSize, out: Path, root: Path, sp
     return checkpoint, rows
 
 
+class Methods(NamedTuple):
+    checkpoints: dict  # {row: checkpoint} of the runs trained here
+    evaluations: dict  # {row: stage_eval's results}
+    writing: dict  # {method: stage_method_writing's result} of TRAIN_SEED's runs
+    taken_from: dict  # {row: the kept file it was taken from}
+
+
 def stage_methods(runner: Runner, size: RunSize, out: Path, root: Path, split: dict, device: str,
-                  kept: Path | None = None) -> tuple[dict, dict, dict]:
-    """Train and evaluate every method with every training seed: ({row: checkpoint}, {row: results},
-    {row: the kept file it was taken from}).
+                  kept: Path | None = None) -> Methods:
+    """Train and evaluate every method with every training seed; TRAIN_SEED's runs also write (WritingAssist).
 
     On CPU, `size.parallel_runs` runs go side by side, one thread each: two single-threaded trainings on 2
     cores finish sooner than the same two one after the other on two threads. With `kept` (a directory,
-    kept_runs), a repeated seed's run is taken from there while its fingerprint matches, and kept there once
-    it has been evaluated; those runs go first, so a report stopped early has kept as many as it could.
+    kept_runs), a run is taken from there while its fingerprint matches, and kept there once it has been
+    evaluated. IDAGC's TRAIN_SEED run is never kept, since the curve, intent and pHRI stages read its
+    checkpoint: it goes last, so a report stopped early has kept as many runs as it could.
     """
     runs = [(method, seed) for method in size.methods for seed in size.train_seeds]
     parallel = size.parallel_runs if device == "cpu" else 1
@@ -224,22 +232,27 @@ def stage_methods(runner: Runner, size: RunSize, out: Path, root: Path, split: d
     taken_from = {}
 
     def run(method: str, seed: int) -> tuple[Path | None, dict]:
-        if kept is None or not kept_runs.keepable(seed):
-            return _train_and_evaluate(runner, size, out, root, split, method, seed, device, threads)
-        expected = kept_runs.fingerprint(size, method, seed, split["train_episodes"])
-        rows, why = kept_runs.load(kept, method, seed, expected)
-        runner.note(f"kept_{slug(seed_row(method, seed))}", f"{'taken from' if rows is not None else 'trained:'} {why}", 0.0)
-        if rows is not None:
-            taken_from.update(dict.fromkeys(rows, why))
-            return None, rows
+        keep = kept is not None and (method, seed) != (INTENT_METHOD, TRAIN_SEED)
+        if keep:
+            expected = kept_runs.fingerprint(size, method, seed, split["train_episodes"])
+            entry, why = kept_runs.load(kept, method, seed, expected)
+            runner.note(f"kept_{slug(seed_row(method, seed))}",
+                        f"{'taken from' if entry is not None else 'trained:'} {why}", 0.0)
+            if entry is not None:
+                taken_from.update(dict.fromkeys(entry["rows"], why))
+                return None, entry
         checkpoint, rows = _train_and_evaluate(runner, size, out, root, split, method, seed, device, threads)
-        kept_runs.save(kept, method, seed, expected, rows)
-        return checkpoint, rows
+        result = {"rows": rows}
+        if seed == TRAIN_SEED and WRITING in size.tasks:
+            result["writing"] = stage_method_writing(runner, size, out, method, checkpoint, device)
+        if keep:
+            kept_runs.save(kept, method, seed, expected, result)
+        return checkpoint, result
 
-    checkpoints, evaluations = {}, {}
+    methods = Methods({}, {}, {}, taken_from)
     with ThreadPoolExecutor(max_workers=parallel) as pool, \
             tqdm(total=len(runs), desc="train + eval", unit="run", leave=False) as bar:
-        futures = {r: pool.submit(run, *r) for r in sorted(runs, key=lambda r: r[1] == TRAIN_SEED)}
+        futures = {r: pool.submit(run, *r) for r in sorted(runs, key=lambda r: r == (INTENT_METHOD, TRAIN_SEED))}
         try:
             for future in as_completed(futures.values()):
                 future.result()
@@ -248,11 +261,13 @@ def stage_methods(runner: Runner, size: RunSize, out: Path, root: Path, split: d
             pool.shutdown(wait=True, cancel_futures=True)  # the runs under way end; none starts after a failure
             raise
     for method, seed in runs:  # the table's order: each method's seeds together
-        checkpoint, rows = futures[method, seed].result()
+        checkpoint, result = futures[method, seed].result()
         if checkpoint is not None:
-            checkpoints[seed_row(method, seed)] = checkpoint
-        evaluations.update(rows)
-    return checkpoints, evaluations, taken_from
+            methods.checkpoints[seed_row(method, seed)] = checkpoint
+        methods.evaluations.update(result["rows"])
+        if "writing" in result:
+            methods.writing[method] = result["writing"]
+    return methods
 
 
 def stage_curve(runner: Runner, size: RunSize, out: Path, checkpoint: Path, device: str) -> list[dict]:
@@ -385,28 +400,56 @@ def stage_phri(runner: Runner, size: RunSize, out: Path, checkpoint: Path, devic
     return json.loads(result_path.read_text())
 
 
-def stage_writing(runner: Runner, size: RunSize, out: Path, checkpoints: dict, device: str) -> dict:
-    """Figs. 7-8: every method's TRAIN_SEED checkpoint, the pHRI controllers and the expert in closed loop on
-    WritingAssist, held-out seeds per profile; IDAGC also on the held-out letter. {"skipped": why} without the task."""
-    if WRITING not in size.tasks:
-        return {"skipped": f"{WRITING} is not among the tasks of the {size.name} size ({', '.join(size.tasks)})."}
-    policies = {row: str(path) for row, path in checkpoints.items() if not SEEDED_ROW.match(row)}
+def _writing_wanted(size: RunSize, checkpoints: dict) -> dict:
+    """What a writing result was computed with: a cached one is used only if it equals this."""
     seeds = list(range(size.eval_seed, size.eval_seed + size.phri_seeds_per_profile))
-    wanted = {"checkpoints": policies, "seeds": seeds, "profiles": list(size.phri_profiles),
-              "held_out_letter": size.held_out_letter, "max_steps": size.eval_episode_length}
-    result_path = out / "writing.json"
-    if result_path.is_file():
-        cached = json.loads(result_path.read_text())
-        if {k: cached.get(k) for k in wanted} == wanted:  # else e.g. --ablations added methods
+    return {"checkpoints": {row: str(path) for row, path in checkpoints.items()}, "seeds": seeds,
+            "profiles": list(size.phri_profiles), "held_out_letter": size.held_out_letter if checkpoints else None,
+            "max_steps": size.eval_episode_length}
+
+
+def _run_writing(runner: Runner, size: RunSize, path: Path, checkpoints: dict, device: str) -> dict:
+    """run_writing_comparison of `checkpoints` ({row: checkpoint}; none: the controllers and the expert),
+    cached in `path`."""
+    wanted = _writing_wanted(size, checkpoints)
+    if path.is_file():
+        cached = json.loads(path.read_text())
+        if {k: cached.get(k) for k in wanted} == wanted:
             return cached
     from .writing_eval import run_writing_comparison
 
     start = time.time()
-    result = run_writing_comparison(policies, seeds, size.phri_profiles, device, max_steps=size.eval_episode_length,
-                                    held_out_letter=size.held_out_letter, held_out_methods=(INTENT_METHOD,))
-    runner.note("writing", f"in-process: run_writing_comparison({', '.join(policies)}, seeds "
-                           f"{seeds[0]}..{seeds[-1]}, profiles {', '.join(size.phri_profiles)})", time.time() - start)
-    result_path.write_text(json.dumps(result) + "\n")
+    names = ", ".join(checkpoints) or "the pHRI controllers and the expert"
+    seeds = wanted["seeds"]
+    result = run_writing_comparison(checkpoints, seeds, size.phri_profiles, device, max_steps=size.eval_episode_length,
+                                    held_out_letter=wanted["held_out_letter"], held_out_methods=(INTENT_METHOD,),
+                                    references=not checkpoints)
+    runner.note(f"writing_{slug(next(iter(checkpoints), 'references'))}",
+                f"in-process: run_writing_comparison({names}, seeds {seeds[0]}..{seeds[-1]}, profiles "
+                f"{', '.join(size.phri_profiles)})", time.time() - start)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(result) + "\n")
+    return result
+
+
+def stage_method_writing(runner: Runner, size: RunSize, out: Path, method: str, checkpoint: Path,
+                         device: str) -> dict:
+    """One method's TRAIN_SEED checkpoint in closed loop on WritingAssist (IDAGC also on the held-out letter).
+    It runs with the method's training, so that a kept run keeps it and needs no checkpoint later."""
+    return _run_writing(runner, size, out / "writing" / f"{slug(method)}.json", {method: checkpoint}, device)
+
+
+def stage_writing(runner: Runner, size: RunSize, out: Path, per_method: dict, device: str) -> dict:
+    """Figs. 7-8: each method's episodes (`per_method`, {method: stage_method_writing's result}) beside the pHRI
+    controllers' and the expert's on the same held-out seeds and profiles, written to OUT/writing.json.
+    {"skipped": why} without the task."""
+    if WRITING not in size.tasks:
+        return {"skipped": f"{WRITING} is not among the tasks of the {size.name} size ({', '.join(size.tasks)})."}
+    parts = [*per_method.values(), _run_writing(runner, size, out / "writing" / "references.json", {}, device)]
+    result = {**parts[-1], "checkpoints": {k: v for r in parts for k, v in r["checkpoints"].items()},
+              "held_out_letter": size.held_out_letter, "rows": [row for r in parts for row in r["rows"]],
+              "episodes": [e for r in parts for e in r["episodes"]]}
+    (out / "writing.json").write_text(json.dumps(result) + "\n")
     return result
 
 
@@ -802,9 +845,9 @@ def main(argv: list[str] | None = None) -> int:
         try:
             root = stage("record", stage_record, runner, size, out)
             split = stage("split", stage_split, runner, size, out, root)
-            checkpoints, evaluations, taken_from = stage("train + eval", stage_methods, runner, size, out, root,
-                                                         split, args.device, args.kept_runs)
-            checkpoint = checkpoints[INTENT_METHOD]
+            methods = stage("train + eval", stage_methods, runner, size, out, root, split, args.device,
+                            args.kept_runs)
+            evaluations, checkpoint = methods.evaluations, methods.checkpoints[INTENT_METHOD]
             curve = stage("curve", stage_curve, runner, size, out, checkpoint, args.device)
             curve += [{"step": size.train_steps, "task": t, "success": r["success"], "episodes": r["episodes"]}
                       for t, r in evaluations[INTENT_METHOD].items()]
@@ -814,9 +857,9 @@ def main(argv: list[str] | None = None) -> int:
                 torch.set_num_threads(size.train_threads)
             intent = stage("intent", stage_intent, runner, size, out, root, split, checkpoint, args.device)
             phri = stage("pHRI", stage_phri, runner, size, out, checkpoint, args.device)
-            writing = stage("writing", stage_writing, runner, size, out, checkpoints, args.device)
+            writing = stage("writing", stage_writing, runner, size, out, methods.writing, args.device)
             path = stage("write", write_report, args.report_dir, out, size, root, evaluations, intent, phri, curve,
-                         writing, taken_from)
+                         writing, methods.taken_from)
         except StageFailed as err:
             print(f"idagc-report: {err}", file=sys.stderr)
             return 1

@@ -5,6 +5,7 @@ holds them all. Each run's evaluation (per-episode outcomes) is kept here with w
 training and evaluation flags, the seed, the train episodes, the recording's parameters and a hash of the
 source code and versions it ran with. A later report takes it instead of training again only while all of
 that is unchanged, and says which kept file it used; a change to the simulator or the policy retrains.
+A run of the training seed keeps its WritingAssist episodes too, the one later stage that reads its checkpoint.
 """
 
 from __future__ import annotations
@@ -53,7 +54,7 @@ def fingerprint(size: RunSize, method: str, seed: int, train_episodes: list[int]
     same experiment (the recording and the evaluation's env seeds are deterministic)."""
     flags = size.train_flags(method)
     policy_type = flags[0].split("=", 1)[1]
-    return {
+    parts = {
         "train": {"command": train_command(method), "flags": flags, "steps": size.train_steps,
                   "batch_size": size.batch_size, "seed": seed, "episodes": train_episodes},
         "eval": {"tasks": list(size.tasks), "episodes": size.eval_episodes, "seed": size.eval_seed,
@@ -63,24 +64,22 @@ def fingerprint(size: RunSize, method: str, seed: int, train_episodes: list[int]
         "record": {"tasks": list(size.recorded_tasks), "episodes_per_task": size.episodes_per_task,
                    "seed": size.record_seed, "image_size": size.image_size, "action_noise": size.action_noise,
                    "settle_steps": size.settle_steps, "video": size.video},
-        "code": {m: source_hash(m) for m in (ENV_PACKAGE, *POLICY_SOURCES.get(policy_type, (policy_type,)))},
+        "code": {m: source_hash(m) for m in (ENV_PACKAGE, *POLICY_SOURCES[policy_type])},
         "versions": {p: _version(p) for p in VERSIONS},
     }
+    if seed == TRAIN_SEED and WRITING in size.tasks:  # these runs also write in closed loop (Figs. 7-8)
+        parts["writing"] = {"seeds": size.phri_seeds_per_profile, "profiles": list(size.phri_profiles),
+                            "max_steps": size.eval_episode_length}
+    return parts
 
 
 def path_of(kept: Path, method: str, seed: int) -> Path:
     return kept / f"{slug(seed_row(method, seed))}.json"
 
 
-def keepable(seed: int) -> bool:
-    """Only the repeated seeds: the later stages (training curve, intent, pHRI, writing) read the checkpoints
-    of TRAIN_SEED's runs, so those always train where the report runs."""
-    return seed != TRAIN_SEED
-
-
 def load(kept: Path, method: str, seed: int, expected: dict) -> tuple[dict | None, str]:
-    """(rows, why): the kept rows of this run where its fingerprint equals `expected`, else None and the
-    fingerprint's parts that differ (or that nothing is kept)."""
+    """(result, why): the kept result of this run ({"rows": ..., maybe "writing": ...}) where its fingerprint
+    equals `expected`, else None and the fingerprint's parts that differ (or that nothing is kept)."""
     path = path_of(kept, method, seed)
     if not path.is_file():
         return None, f"nothing kept at {path}"
@@ -88,7 +87,7 @@ def load(kept: Path, method: str, seed: int, expected: dict) -> tuple[dict | Non
     differ = _differences(entry["fingerprint"], expected)
     if differ:
         return None, f"{path} was measured with other {', '.join(differ)}"
-    return entry["rows"], f"{path}, measured at {entry['commit'][:12]} on {entry['measured_utc']}"
+    return {k: entry[k] for k in ("rows", "writing") if k in entry}, f"{path}, measured at {entry['commit'][:12]} on {entry['measured_utc']}"
 
 
 def _differences(kept: dict, expected: dict) -> list[str]:
@@ -103,12 +102,13 @@ def _differences(kept: dict, expected: dict) -> list[str]:
     return differ
 
 
-def save(kept: Path, method: str, seed: int, expected: dict, rows: dict) -> Path:
-    """Keep one finished run's rows ({row: stage_eval's results}) under its fingerprint."""
+def save(kept: Path, method: str, seed: int, expected: dict, result: dict) -> Path:
+    """Keep one finished run's result under its fingerprint: {"rows": {row: stage_eval's results}} and, for
+    TRAIN_SEED's runs, "writing" (its WritingAssist episodes)."""
     kept.mkdir(parents=True, exist_ok=True)
     path = path_of(kept, method, seed)
     entry = {"method": method, "seed": seed, "commit": commit(),
-             "measured_utc": time.strftime("%Y-%m-%d %H:%M", time.gmtime()), "fingerprint": expected, "rows": rows}
+             "measured_utc": time.strftime("%Y-%m-%d %H:%M", time.gmtime()), "fingerprint": expected, **result}
     tmp = path.with_suffix(".tmp")
     tmp.write_text(json.dumps(entry, indent=1) + "\n")
     tmp.replace(path)  # a report killed mid-write leaves the old file or none, never half of one

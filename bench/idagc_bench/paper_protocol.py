@@ -10,7 +10,6 @@ shows how far knowing the scripted human's own plan gets at these horizons.
 
 from __future__ import annotations
 
-import numpy as np
 
 from .intent_data import IntentSet
 from .intent_eval import fit, predict

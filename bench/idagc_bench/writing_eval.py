@@ -132,8 +132,9 @@ def writing_episode(trace, latencies: list[int | None] | None) -> dict:
 
 def run_writing_comparison(checkpoints: dict, seeds, profiles, device: str = "cpu", progress: bool = True,
                            max_steps: int | None = None, held_out_letter: str | None = None,
-                           held_out_methods: tuple[str, ...] = ("IDAGC",), with_controllers: bool = True) -> dict:
-    """Roll out every checkpoint ({row: pretrained_model dir}), the controllers and the expert on the same episodes.
+                           held_out_methods: tuple[str, ...] = ("IDAGC",), references: bool = True) -> dict:
+    """Roll out every checkpoint ({row: pretrained_model dir}) and, with `references`, the pHRI controllers and
+    the expert, on the same episodes.
 
     `held_out_letter` adds a row "<method>, held-out letter" for each of `held_out_methods` among the
     checkpoints, on episodes that write only that letter. Returns JSON-serialisable {"rows": per method and
@@ -150,11 +151,11 @@ def run_writing_comparison(checkpoints: dict, seeds, profiles, device: str = "cp
         if held_out_letter and name in held_out_methods:
             methods[f"{name}, held-out letter"] = (ModeRecordingPolicy(runner),
                                                    {**env_options, "task_options": {"letters": held_out_letter}})
-    if with_controllers:
+    if references:
         no_cameras = {"render_cameras": False}
         methods["full-time admittance"] = (WritingPhaseOnly(baselines.AdmittanceController()), no_cameras)
         methods["role switching"] = (WritingPhaseOnly(baselines.RoleSwitchingController()), no_cameras)
-    methods["expert (privileged)"] = (ExpertController(), {"render_cameras": False})  # the reference
+        methods["expert (privileged)"] = (ExpertController(), no_cameras)
     episodes = []
     for method, profile, seed, env, trace, seconds in rollouts(GYM_ID, methods, profiles, seeds, max_steps, progress,
                                                                "writing rollouts"):

@@ -8,8 +8,8 @@ import pytest
 from idagc_bench import kept_runs
 from idagc_bench.sizes import CPU, TRAIN_SEED
 
-ROWS = {"ACT (seed 1001)": {"PHRIObstacle-v0": {"success": 50.0, "progress": 60.0, "episodes": 2,
-                                                "episode_successes": [1, 0]}}}
+RESULT = {"rows": {"ACT (seed 1001)": {"PHRIObstacle-v0": {"success": 50.0, "progress": 60.0, "episodes": 2,
+                                                          "episode_successes": [1, 0]}}}}
 
 
 def test_the_source_hash_follows_the_code(tmp_path, monkeypatch):
@@ -30,10 +30,10 @@ def test_a_run_is_taken_back_only_with_its_own_fingerprint(tmp_path):
     expected = kept_runs.fingerprint(CPU, "ACT", 1001, [0, 1, 2])
     assert set(expected["code"]) == {"lerobot_env_ur5hrc", "idagc_bench.act_from_scratch",
                                      "lerobot_policy_idagc.lerobot_compat"}  # IDAGC's changes keep ACT's runs
-    path = kept_runs.save(tmp_path, "ACT", 1001, expected, ROWS)
-    assert json.loads(path.read_text())["rows"] == ROWS
-    rows, why = kept_runs.load(tmp_path, "ACT", 1001, expected)
-    assert rows == ROWS and str(path) in why
+    path = kept_runs.save(tmp_path, "ACT", 1001, expected, RESULT)
+    assert json.loads(path.read_text())["rows"] == RESULT["rows"]
+    result, why = kept_runs.load(tmp_path, "ACT", 1001, expected)
+    assert result == RESULT and str(path) in why
 
     for changed, part in [
             (kept_runs.fingerprint(replace(CPU, train_steps=2400), "ACT", 1001, [0, 1, 2]), "train.steps"),
@@ -42,8 +42,8 @@ def test_a_run_is_taken_back_only_with_its_own_fingerprint(tmp_path):
             (kept_runs.fingerprint(replace(CPU, eval_episodes=20), "ACT", 1001, [0, 1, 2]), "eval.episodes"),
             ({**expected, "code": {**expected["code"], "lerobot_env_ur5hrc": "0" * 64}}, "code.lerobot_env_ur5hrc"),
             ({**expected, "versions": "other"}, "versions")]:
-        rows, why = kept_runs.load(tmp_path, "ACT", 1001, changed)
-        assert rows is None and why.endswith(f"measured with other {part}")
+        result, why = kept_runs.load(tmp_path, "ACT", 1001, changed)
+        assert result is None and why.endswith(f"measured with other {part}")
     assert kept_runs.load(tmp_path, "ACT", 1002, expected)[0] is None  # another seed is another run
 
 
@@ -51,4 +51,6 @@ def test_idagc_runs_depend_on_the_whole_plugin():
     expected = kept_runs.fingerprint(CPU, "BAKU", 1001, [0])
     assert set(expected["code"]) == {"lerobot_env_ur5hrc", "lerobot_policy_idagc"}
     assert set(expected["versions"]) == {"lerobot", "torch", "mujoco", "numpy"}
-    assert not kept_runs.keepable(TRAIN_SEED) and kept_runs.keepable(1001)
+    # The training seed's runs also write in closed loop: their fingerprint holds those episodes' settings.
+    assert "writing" not in expected and kept_runs.fingerprint(CPU, "BAKU", TRAIN_SEED, [0])["writing"] == {
+        "seeds": CPU.phri_seeds_per_profile, "profiles": list(CPU.phri_profiles), "max_steps": None}

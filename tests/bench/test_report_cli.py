@@ -131,7 +131,7 @@ def test_every_number_traces_to_a_logged_command(smoke_report):
     out = smoke_report / "out"
     commands = json.loads((out / "commands.json").read_text())
     stages = {c["stage"] for c in commands}
-    assert {"record", "split", "train_idagc", "intent", "phri", "writing"} <= stages
+    assert {"record", "split", "train_idagc", "intent", "phri", "writing_idagc", "writing_references"} <= stages
     episodes = json.loads((out / "writing.json").read_text())["episodes"]
     assert {e["letter"] for e in episodes if e["method"] == "IDAGC, held-out letter"} == {"K"}
     assert "K" not in {e["letter"] for e in episodes if e["method"] != "IDAGC, held-out letter"}
@@ -258,12 +258,24 @@ def test_a_kept_run_is_taken_instead_of_trained_again(smoke_report, tmp_path):
     (out / "commands.json").unlink()
     size = replace(sizes.SMOKE, repeat_seeds=(1001,))
     split = json.loads((out / "split.json").read_text())
-    checkpoints, evaluations, taken_from = cli.stage_methods(Runner(out), size, out, out / "data", split, "cpu",
-                                                             kept)
-    assert set(checkpoints) == {"IDAGC"} and not (out / "train" / "idagc_seed_1001").exists()
+    methods = cli.stage_methods(Runner(out), size, out, out / "data", split, "cpu", kept)
+    assert set(methods.checkpoints) == {"IDAGC"} and not (out / "train" / "idagc_seed_1001").exists()
+    evaluations = methods.evaluations
     assert evaluations["IDAGC (seed 1001)"] == json.loads((kept / "idagc_seed_1001.json").read_text())["rows"][
         "IDAGC (seed 1001)"]
     assert list(evaluations)[:2] == ["IDAGC", "IDAGC, paper acting"]  # each method's rows in the table's order
-    assert set(taken_from) == {"IDAGC (seed 1001)", "IDAGC, paper acting (seed 1001)", "IDAGC, held-out letter (seed 1001)"}
+    assert set(methods.writing) == {"IDAGC"}  # the training seed's run writes; it was trained, not kept
+    assert set(methods.taken_from) == {"IDAGC (seed 1001)", "IDAGC, paper acting (seed 1001)", "IDAGC, held-out letter (seed 1001)"}
     stages = [c["stage"] for c in json.loads((out / "commands.json").read_text())]
     assert "kept_idagc_seed_1001" in stages and not any(s.startswith(("train_", "eval_")) for s in stages)
+
+    # Another method's training-seed run comes back with its WritingAssist episodes, which need its checkpoint.
+    from idagc_bench import kept_runs
+
+    both = replace(sizes.SMOKE, methods=("IDAGC", "BAKU"))
+    baku = {"rows": {"BAKU": evaluations["IDAGC"]}, "writing": methods.writing["IDAGC"]}  # any well-formed result
+    kept_runs.save(tmp_path / "kept", "BAKU", 1000, kept_runs.fingerprint(both, "BAKU", 1000, split["train_episodes"]),
+                   baku)
+    again = cli.stage_methods(Runner(out), both, out, out / "data", split, "cpu", tmp_path / "kept")
+    assert set(again.checkpoints) == {"IDAGC"} and again.writing["BAKU"] == baku["writing"]
+    assert again.evaluations["BAKU"] == baku["rows"]["BAKU"] and set(again.taken_from) == {"BAKU"}

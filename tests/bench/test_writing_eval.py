@@ -99,7 +99,7 @@ def test_the_report_stage_skips_without_the_task_and_caches_its_result(tmp_path)
     result = cli.stage_writing(runner, sizes.SMOKE, tmp_path, {}, "cpu")
     assert result["seeds"] == [100_000] and result["max_steps"] == 5 and (tmp_path / "writing.json").is_file()
     assert cli.stage_writing(runner, sizes.SMOKE, tmp_path, {}, "cpu") == result
-    notes = [c for c in json.loads((tmp_path / "commands.json").read_text()) if c["stage"] == "writing"]
+    notes = [c for c in json.loads((tmp_path / "commands.json").read_text()) if c["stage"] == "writing_references"]
     assert len(notes) == 1  # the second call read the cache
     section = cli._writing_section(result)
     assert "the privileged expert fetches the marker" in section and "Per profile:" in section

@@ -1,6 +1,7 @@
-"""Given (method, seed) runs of the CPU report, trained and evaluated side by side (one thread each) through
+"""Given repeated-seed runs of the CPU report, trained and evaluated side by side (one thread each) through
 the report's own stages in its work-directory layout (OUT), then kept in KEPT as `idagc-report --kept-runs
 KEPT` keeps them. A run already trained and evaluated in OUT is only kept (the stages find their outputs).
+It lets a session choose which runs to spend its cores on; the report takes the runs in its own order.
 
     python train_rows.py OUT KEPT METHOD:SEED [METHOD:SEED ...]
 """
@@ -22,7 +23,7 @@ split = cli.stage_split(runner, CPU, out, root)
 def train(method: str, seed: int) -> None:
     expected = kept_runs.fingerprint(CPU, method, seed, split["train_episodes"])  # the code that trains it
     rows = cli._train_and_evaluate(runner, CPU, out, root, split, method, seed, "cpu", 1)[1]
-    print(kept_runs.save(kept, method, seed, expected, rows), flush=True)
+    print(kept_runs.save(kept, method, seed, expected, {"rows": rows}), flush=True)
     for row, per_task in rows.items():
         print(row, {task: (r["success"], round(r["progress"], 1)) for task, r in per_task.items()}, flush=True)
 
