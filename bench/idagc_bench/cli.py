@@ -20,6 +20,7 @@ import argparse
 import json
 import shutil
 import sys
+import threading
 import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import replace
@@ -229,7 +230,7 @@ def stage_methods(runner: Runner, size: RunSize, out: Path, root: Path, split: d
     runs = [(method, seed) for method in size.methods for seed in size.train_seeds]
     parallel = size.parallel_runs if device == "cpu" else 1
     threads = 1 if parallel > 1 else None
-    taken_from = {}
+    taken_from, writing_lock = {}, threading.Lock()
 
     def run(method: str, seed: int) -> tuple[Path | None, dict]:
         keep = kept is not None and (method, seed) != (INTENT_METHOD, TRAIN_SEED)
@@ -244,7 +245,8 @@ def stage_methods(runner: Runner, size: RunSize, out: Path, root: Path, split: d
         checkpoint, rows = _train_and_evaluate(runner, size, out, root, split, method, seed, device, threads)
         result = {"rows": rows}
         if seed == TRAIN_SEED and WRITING in size.tasks:
-            result["writing"] = stage_method_writing(runner, size, out, method, checkpoint, device)
+            with writing_lock:  # in this process: one closed-loop rollout (and its renderers) at a time
+                result["writing"] = stage_method_writing(runner, size, out, method, checkpoint, device)
         if keep:
             kept_runs.save(kept, method, seed, expected, result)
         return checkpoint, result
@@ -806,9 +808,10 @@ def build_parser() -> argparse.ArgumentParser:
                         help=f"also train every method with these lerobot-train seeds (the first run's is "
                              f"{TRAIN_SEED}), each its own row, and report the spread over seeds")
     parser.add_argument("--kept-runs", type=Path, default=None, metavar="DIR",
-                        help="keep each finished run of a repeated seed in DIR (small JSON files; commit them) and "
-                             "take it from there, instead of training again, while its code, data and flags are "
-                             "unchanged: a report larger than one session spreads over several")
+                        help="keep each finished run in DIR (small JSON files; commit them) and take it from "
+                             "there, instead of training again, while its code, data and flags are unchanged: a "
+                             "report larger than one session spreads over several (IDAGC's seed-1000 run, whose "
+                             "checkpoint the later stages read, always trains)")
     parser.add_argument("--fresh", action="store_true", help="delete the work directory first")
     return parser
 
