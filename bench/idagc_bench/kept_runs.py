@@ -87,7 +87,8 @@ def load(kept: Path, method: str, seed: int, expected: dict) -> tuple[dict | Non
     differ = _differences(entry["fingerprint"], expected)
     if differ:
         return None, f"{path} was measured with other {', '.join(differ)}"
-    return {k: entry[k] for k in ("rows", "writing") if k in entry}, f"{path}, measured at {entry['commit'][:12]} on {entry['measured_utc']}"
+    result = {k: entry[k] for k in ("rows", "writing") if k in entry}
+    return result, f"{path}, measured at {entry['commit'][:12]} on {entry['measured_utc']}"
 
 
 def _differences(kept: dict, expected: dict) -> list[str]:
