@@ -16,8 +16,7 @@ import sys
 import gymnasium as gym
 import numpy as np
 
-import lerobot_env_ur5hrc  # noqa: F401  (registers the gym ids)
-from lerobot_env_ur5hrc.experts import make_expert
+from lerobot_env_ur5hrc.experts import make_expert  # importing the package registers its gym ids
 from lerobot_env_ur5hrc.human import PROFILES, ScriptedHuman
 from lerobot_env_ur5hrc.tasks.base import MODE_PHYSICAL
 from idagc_bench.phri_controllers import AdmittanceController
