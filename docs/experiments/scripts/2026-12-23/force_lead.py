@@ -27,8 +27,8 @@ _intended = ScriptedHuman.intended
 
 
 def human_leads_by(lead: float) -> None:
-    """f_h = K (p*(t + lead) - x) + D (v*(t + lead) - xdot): only the force reads `intended` (the expert, the
-    redirects and the labels read `latent`), so this moves the push ahead of the plan and nothing else."""
+    """f_h = K (p*(t + lead) - x) + D (v*(t + lead) - xdot): while coupled only the force reads `intended`
+    (the expert, the redirects and the labels read `latent`), so this moves the push ahead of the plan."""
     ScriptedHuman.intended = (lambda self, t: _intended(self, t + lead)) if lead else _intended
 
 
