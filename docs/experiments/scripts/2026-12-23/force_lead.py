@@ -4,10 +4,11 @@ tracks the human's plan 0.15 s ahead), full-time admittance (it moves only when 
 demonstration would), and admittance with a human who loads the handle toward where it will be `lead` s later.
 
 For each intent change (the plan's restart time t_c, the label the intent tables use) the new direction u is
-the plan's mean velocity over t_c + 0.2..0.5 s; the force (5-tick mean) and the handle velocity are projected
-on u, and each signal's turn is the first time after t_c - 0.3 s at which its change since t_c - 0.3 s reaches
-half of its largest change before the next intent change (at most t_c + 1 s). A force-reading predictor can
-lead a kinematic one by at most t_turn(velocity) - t_turn(force).
+the plan's mean velocity over t_c + 0.2..0.5 s; the force (a centred mean over FORCE_WINDOW = 5 ticks, so at
+most 20 ms of look-ahead) and the handle velocity are projected on u, and each signal's turn is the first time
+after t_c - 0.3 s at which its change since t_c - 0.3 s reaches half of its largest change before the next
+intent change (at most t_c + 1 s). A force-reading predictor can lead a kinematic one by at most
+t_turn(velocity) - t_turn(force).
 
     python force_lead.py [SEEDS_PER_PROFILE]
 """
@@ -18,10 +19,10 @@ import numpy as np
 
 from lerobot_env_ur5hrc.experts import make_expert  # importing the package registers its gym ids
 from lerobot_env_ur5hrc.human import PROFILES, ScriptedHuman
+from lerobot_env_ur5hrc.sim import CONTROL_DT, TICKS_PER_STEP
 from lerobot_env_ur5hrc.tasks.base import MODE_PHYSICAL
-from idagc_bench.phri_controllers import AdmittanceController
+from idagc_bench.phri_controllers import FORCE_WINDOW, AdmittanceController
 
-DT = 0.01
 SEEDS = int(sys.argv[1]) if len(sys.argv) > 1 else 6
 _intended = ScriptedHuman.intended
 
@@ -43,15 +44,15 @@ def episode(robot: str, profile: str, seed: int) -> list[dict]:
         if info["mode"] != MODE_PHYSICAL:  # the coupled phase only
             break
         t_end = info["time"]
-        ticks_t += [t_end - DT * (9 - k) for k in range(10)]
+        ticks_t += [t_end - CONTROL_DT * (TICKS_PER_STEP - 1 - k) for k in range(TICKS_PER_STEP)]
         f_h.append(info["f_h_ticks"]), pos.append(info["ee_pos_ticks"])
-        plan_v += [task.human.latent(t)[1] for t in ticks_t[-10:]]
+        plan_v += [task.human.latent(t)[1] for t in ticks_t[-TICKS_PER_STEP:]]
         if terminated or truncated:
             break
     env.close()
     t, f, x, v_plan = np.array(ticks_t), np.concatenate(f_h), np.concatenate(pos), np.array(plan_v)
-    v = np.gradient(x, DT, axis=0)
-    f = np.apply_along_axis(lambda c: np.convolve(c, np.ones(5) / 5, mode="same"), 0, f)
+    v = np.gradient(x, CONTROL_DT, axis=0)
+    f = np.apply_along_axis(lambda c: np.convolve(c, np.ones(FORCE_WINDOW) / FORCE_WINDOW, mode="same"), 0, f)
     changes = sorted(task.human.intent_change_times)
     out = []
     for i, tc in enumerate(changes):
