@@ -128,6 +128,12 @@ class _Expert:
 class PHRIObstacleExpert(_Expert):
     """Go with the human's latent path while coupled, then finish to the goal."""
 
+    @property
+    def approaching(self) -> bool:
+        """Heading for the goal after the human let go: a perturbed set-point only delays the arrival, and
+        the goal's 3 cm radius needs no exact final step."""
+        return self.task.released
+
     def __call__(self, obs) -> np.ndarray:
         if self.task.mode == MODE_PHYSICAL:
             return self._action(self._follow_human(), 0.0)
@@ -173,6 +179,13 @@ class WritingAssistExpert(_Expert):
     def reset(self) -> None:
         super().reset()
         self.hold: np.ndarray | None = None
+
+    @property
+    def approaching(self) -> bool:
+        """Also on the way back to the point above the slot: a perturbed set-point there only delays the
+        lowering, which starts once the TCP is within 1 cm of that point, so the placing stays exact."""
+        return super().approaching or (self.task.phase == "return" and self.sim.held_object == MARKER
+                                       and self.phase not in ("lower", "release"))
 
     def __call__(self, obs) -> np.ndarray:
         task, sim = self.task, self.sim

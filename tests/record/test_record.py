@@ -233,7 +233,8 @@ def test_action_noise_is_executed_but_the_expert_action_is_recorded():
     difference = np.stack(executed) - recorded
     assert physical.sum() > 20 and (~physical).sum() > 5
     assert 0.007 < difference[physical, :3].std() < 0.013, "positions get the noise in physical interaction"
-    assert not difference[~physical].any(), "and nowhere else"
+    assert difference[~physical, :3].any(axis=1).all(), "and on the finish to the goal after the human let go"
+    assert noisy.success, "which the expert still reaches"
     assert not difference[:, 3:].any(), "orientation and gripper are executed as recorded"
     clean = run_episode(env, expert, seed=3)
     assert not np.allclose(np.stack([f["observation.state"] for f in noisy.frames[5:10]]),
@@ -244,7 +245,7 @@ def test_action_noise_is_executed_but_the_expert_action_is_recorded():
                                                               repo_id="a/b", action_noise=-0.1))
 
 
-def test_action_noise_also_perturbs_the_approach_to_a_grasp_and_the_grasp_still_succeeds():
+def test_action_noise_also_perturbs_the_approaches_to_the_grasp_and_the_slot_and_both_still_succeed():
     simulators = SimulatorPool(image_size=32)
     env, expert = simulators.get("WritingAssist-v0", "nominal")
     executed, approaching = [], []
@@ -258,9 +259,11 @@ def test_action_noise_also_perturbs_the_approach_to_a_grasp_and_the_grasp_still_
     difference = np.stack(executed) - recorded
     approaching = np.array(approaching)
     physical = np.array([frame["intent.mode"][0] == 2 for frame in noisy.frames])
-    assert approaching.sum() >= 5, "the marker's approach lasts several steps"
+    returning = np.array([frame["task"] != noisy.frames[0]["task"] for frame in noisy.frames])
+    assert approaching[~returning].sum() >= 5, "the marker's approach lasts several steps"
+    assert approaching[returning].sum() >= 3, "so does the way back over the slot"
     assert difference[approaching, :3].any(axis=1).all(), "every approach step is perturbed"
-    assert not difference[~approaching & ~physical].any(), "the descent, grasp and return are not"
+    assert not difference[~approaching & ~physical].any(), "the descent, grasp, lowering and release are not"
     assert noisy.success, "the expert still grasps, writes and puts the marker back"
     simulators.close()
 

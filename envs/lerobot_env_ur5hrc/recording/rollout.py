@@ -66,9 +66,10 @@ def run_episode(env: gym.Env, expert, seed: int, action_noise: float = 0.0, sett
     std during physical interaction, while the frame keeps the expert's own action (DART, Laskey et al.
     2017): the dataset then shows how the expert answers a human pulling on a robot that lags or leads
     their intent, the states a policy's own errors lead to. The same noise perturbs the expert's approach to
-    an object it will grasp (`expert.approaching`): a policy that closes the gripper on time instead of
-    where the object is, or that extrapolates its own motion instead of looking, then sees the expert
-    correct. The descent, grasp and placing stay noise-free: at 1 cm the noise makes most grasps miss.
+    an object it will grasp, to a slot it will place in, or to a goal it finishes at (`expert.approaching`):
+    a policy that closes the gripper on time instead of where the object is, or that extrapolates its own
+    motion instead of looking, then sees the expert correct. The descent, grasp and lowering stay
+    noise-free: at 1 cm the noise makes most grasps miss.
 
     `settle_steps` > 0 goes on recording that many expert steps after a success (the env terminates on
     it): otherwise every demonstration ends in motion as the goal's radius is entered, and a policy never
