@@ -17,11 +17,11 @@ from idagc_bench.runner import Runner
 from idagc_bench.sizes import CPU
 
 out = Path(sys.argv[1])
-size = replace(CPU, methods=("IDAGC",), eval_paper_acting=False, parallel_runs=3)
+size = replace(CPU, methods=("IDAGC",), acting_ablations=False, parallel_runs=3)
 runner = Runner(out)
 root = cli.stage_record(runner, size, out)
 split = cli.stage_split(runner, size, out, root)
-_, rows = cli.stage_methods(runner, size, out, root, split, "cpu")
+rows = cli.stage_methods(runner, size, out, root, split, "cpu").evaluations
 for row_name in ("IDAGC", cli.HELD_OUT_LETTER_ROW):
     seeds = [cli.seed_row(row_name, seed) for seed in size.train_seeds]
     for task in next(iter(rows[r] for r in seeds)):
