@@ -60,8 +60,9 @@ class _Expert:
 
     @property
     def approaching(self) -> bool:
-        """Heading for the point above an object it will grasp: a perturbed set-point here only delays the
-        descent, which starts once the TCP is within 1 cm of that point, so the grasp itself stays exact."""
+        """Heading for the point above an object it will grasp (or a slot it will place in): a perturbed
+        set-point here only delays the descent, which starts once the TCP is within 1 cm of that point, so
+        the grasp itself stays exact."""
         return self.phase == "approach"
 
     def _action(self, pos: np.ndarray, gripper: float, yaw: float = 0.0) -> np.ndarray:
@@ -180,13 +181,6 @@ class WritingAssistExpert(_Expert):
         super().reset()
         self.hold: np.ndarray | None = None
 
-    @property
-    def approaching(self) -> bool:
-        """Also on the way back to the point above the slot: a perturbed set-point there only delays the
-        lowering, which starts once the TCP is within 1 cm of that point, so the placing stays exact."""
-        return super().approaching or (self.task.phase == "return" and self.sim.held_object == MARKER
-                                       and self.phase not in ("lower", "release"))
-
     def __call__(self, obs) -> np.ndarray:
         task, sim = self.task, self.sim
         if task.phase == "fetch":
@@ -233,8 +227,9 @@ class WritingAssistExpert(_Expert):
             down = task.slot + np.array([0.0, 0.0, self.PLACE_CLEARANCE]) - hold_offset
             above = down + np.array([0.0, 0.0, 0.06])
             if self.phase != "lower":
-                if np.linalg.norm(above - sim.ee_pos) < 0.01:
-                    self.phase = "lower"
+                # "approach", as on the way to a grasp: the recorder perturbs it, and the lowering starts
+                # only once the TCP is within 1 cm of the point above the slot, so the placing stays exact.
+                self.phase = "lower" if np.linalg.norm(above - sim.ee_pos) < 0.01 else "approach"
                 return self._action(_toward(sim.ee_pos, above), 1.0)
             tip = sim.marker_tip()
             if (tip[2] < self.RELEASE_HEIGHT and np.linalg.norm(tip[:2] - task.slot[:2]) < 0.004
