@@ -51,7 +51,7 @@ PAPER_BASELINES = ["two-layer online (Cremer et al.)", "Bayesian MLP (Ma et al.)
 
 def stage_record(runner: Runner, size: RunSize, out: Path) -> Path:
     root = out / "data"
-    wanted = size.episodes_per_task * len(size.recorded_tasks)
+    wanted = size.episodes_per_task * len(size.tasks)
     manifest = read_manifest(root)
     if manifest and manifest.get("action_noise", 0.0) != size.action_noise:
         raise StageFailed(f"stage 'record': {root} was recorded with action noise {manifest.get('action_noise', 0.0)} m, "
@@ -62,7 +62,7 @@ def stage_record(runner: Runner, size: RunSize, out: Path) -> Path:
     have = len(manifest["episodes"]) if manifest else 0
     if have >= wanted:
         return root
-    args = ["ur5hrc-record", "--task", *size.recorded_tasks, "--episodes", str(wanted - have), "--root", str(root),
+    args = ["ur5hrc-record", "--task", *size.tasks, "--episodes", str(wanted - have), "--root", str(root),
             "--repo-id", REPO_ID, "--human-profile", "mixed", "--seed", str(size.record_seed),
             "--image-size", str(size.image_size), "--video" if size.video else "--no-video",
             "--action-noise", str(size.action_noise), "--settle-steps", str(size.settle_steps)]

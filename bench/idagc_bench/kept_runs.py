@@ -61,7 +61,7 @@ def fingerprint(size: RunSize, method: str, seed: int, train_episodes: list[int]
                  "episode_length": size.eval_episode_length, "image_size": size.image_size,
                  "paper_acting_flags": list(PAPER_ACTING_FLAGS) if size.acting_ablations else None,
                  "held_out_letter": size.held_out_letter if WRITING in size.tasks else None},
-        "record": {"tasks": list(size.recorded_tasks), "episodes_per_task": size.episodes_per_task,
+        "record": {"tasks": list(size.tasks), "episodes_per_task": size.episodes_per_task,
                    "seed": size.record_seed, "image_size": size.image_size, "action_noise": size.action_noise,
                    "settle_steps": size.settle_steps, "video": size.video},
         "code": {m: source_hash(m) for m in (ENV_PACKAGE, *POLICY_SOURCES[policy_type])},

@@ -71,7 +71,7 @@ def slug(method: str) -> str:
 class RunSize:
     name: str
     methods: tuple[str, ...]
-    episodes_per_task: int  # per entry of record_tasks
+    episodes_per_task: int
     image_size: int
     train_steps: int
     batch_size: int
@@ -94,11 +94,9 @@ class RunSize:
     phri_seeds_per_profile: int = 10  # closed-loop PHRIObstacle episodes per human profile and method
     phri_profiles: tuple[str, ...] = ("nominal", "hesitant", "aggressive", "oscillatory", "conflicting")
     record_seed: int = 0
-    # Recording attempts cycle through these; a task named twice gets twice the episodes (sampling is per
-    # frame). PHRIObstacle twice (80/40/40) scored 48 / 88 / 24 % at the CPU size against 40 / 96 / 60 % at
-    # 40/40/40 (one run each, README); GuidedPlace's share of the frames fell from 53 to 42 %: each task once.
-    record_tasks: tuple[str, ...] | None = None  # None: `tasks`
-    tasks: tuple[str, ...] = TASKS  # recorded, trained on and evaluated
+    # Recorded (episodes_per_task each), trained on and evaluated. Recording a failing task twice helped
+    # neither PHRIObstacle nor WritingAssist (docs/design.md, section 17).
+    tasks: tuple[str, ...] = TASKS
     # WritingAssist's letter that no recording holds, evaluated as its own row (lerobot-eval --env.letters).
     held_out_letter: str | None = None
     # m: DART noise on the recording expert's executed set-points, so the data shows recoveries (ur5hrc-record)
@@ -146,10 +144,6 @@ class RunSize:
     @property
     def train_seeds(self) -> tuple[int, ...]:
         return (TRAIN_SEED, *self.repeat_seeds)
-
-    @property
-    def recorded_tasks(self) -> tuple[str, ...]:
-        return self.record_tasks or self.tasks
 
     def with_ablations(self) -> "RunSize":
         """This size with the ablation rows of Table I added after its methods (idagc-report --ablations)."""
