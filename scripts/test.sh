@@ -5,7 +5,8 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 export MUJOCO_GL="${MUJOCO_GL:-egl}" OMP_NUM_THREADS="${OMP_NUM_THREADS:-1}" HF_HUB_OFFLINE=1
 set +e
-.venv/bin/python -m pytest -q "$@"
+# --durations: the slowest tests in every log, since the suite has a 15-minute budget on 2 cores.
+.venv/bin/python -m pytest -q --durations=15 "$@"
 rc=$?
 set -e
 # pytest exits 5 when it collected nothing: that is a failure here.
