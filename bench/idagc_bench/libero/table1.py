@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .. import sizes
+from ..results import bootstrap_interval
 from ..sizes import METHODS, policy_flags, slug
 
 # The flags a LIBERO dataset needs on top of a method's: its actions are OSC deltas, not EE poses (no state
@@ -57,7 +58,8 @@ class Table1Size:
 # (init states 20..49), 3 seeds, 20 evaluation episodes per task per seed (init states 0..19).
 PAPER_LIKE = Table1Size("paper", demos_per_task=30, image_size=128, seeds=(1000, 1001, 1002), eval_episodes=20,
                         train_steps=30000, batch_size=64, max_tasks_per_suite=None, device="cuda")
-CPU = Table1Size("cpu", demos_per_task=10, image_size=64, seeds=(1000,), eval_episodes=10, train_steps=3000,
+# The CPU size: 3 training seeds, as every comparison here needs (a seed moves a task by tens of points).
+CPU = Table1Size("cpu", demos_per_task=20, image_size=64, seeds=(1000, 1001, 1002), eval_episodes=10, train_steps=3000,
                  batch_size=16, max_tasks_per_suite=5,
                  model=("--policy.dim_model=128", "--policy.n_layers=4", "--policy.dim_feedforward=512",
                         "--policy.head_hidden_dim=256", "--policy.spatial_softmax_keypoints=32"))
@@ -151,34 +153,37 @@ def run(stages, log) -> None:
 
 
 def collect(tasks: dict[str, list[int]], size: Table1Size, out: Path) -> dict:
-    """Success per row and suite: mean over seeds of the pc_success over the suite's tasks, and its spread."""
+    """Success per row and suite: the mean over seeds of the pc_success over the suite's tasks, each seed's, and
+    the 95 % interval that resamples seeds, then episodes (`results.bootstrap_interval`)."""
     table = {}
     for suite in tasks:
         for row in size.rows:
-            rates = []
+            rates, episodes = [], []
             for seed in size.seeds:
                 info = out / "eval" / suite / f"{slug(row)}_seed_{seed}" / "eval_info.json"
                 if info.exists():
-                    rates.append(json.loads(info.read_text())["overall"]["pc_success"])
+                    data = json.loads(info.read_text())
+                    rates.append(data["overall"]["pc_success"])
+                    episodes.append([int(s) for t in data["per_task"] for s in t["metrics"]["successes"]])
             if rates:
-                mean = sum(rates) / len(rates)
-                spread = (sum((r - mean) ** 2 for r in rates) / (len(rates) - 1)) ** 0.5 if len(rates) > 1 else None
-                table.setdefault(row, {})[suite] = {"pc_success": mean, "std_over_seeds": spread, "seeds": rates}
+                table.setdefault(row, {})[suite] = {"pc_success": sum(rates) / len(rates), "seeds": rates,
+                                                    "ci95": bootstrap_interval(episodes)}
     return table
 
 
 def markdown(table: dict, tasks: dict[str, list[int]], size: Table1Size) -> str:
     suites = list(tasks)
     lines = [f"LIBERO analog of Table I ({size.name}: {size.demos_per_task} scripted demos per task, "
-             f"{size.image_size} px, {len(size.seeds)} seed(s), {size.eval_episodes} episodes per task per seed)", "",
+             f"{size.image_size} px, {len(size.seeds)} seed(s), {size.eval_episodes} episodes per task per seed); "
+             "success %, mean [95 % interval] (each seed)", "",
              "| method | " + " | ".join(f"{s} ({len(tasks[s])} tasks)" for s in suites) + " |",
              "|---" * (len(suites) + 1) + "|"]
     for row, cells in table.items():
         vals = []
         for s in suites:
             c = cells.get(s)
-            vals.append("-" if c is None else f"{c['pc_success']:.1f} %" + (
-                f" ± {c['std_over_seeds']:.1f}" if c["std_over_seeds"] is not None else ""))
+            vals.append("-" if c is None else f"{c['pc_success']:.1f} [{c['ci95'][0]:.1f}, {c['ci95'][1]:.1f}] ("
+                        + " / ".join(f"{r:.0f}" for r in c["seeds"]) + ")")
         lines.append(f"| {row} | " + " | ".join(vals) + " |")
     lines += ["", "Paper (all tasks, 50 human demos): IDAGC 91.1 / 91.0 %, BAKU 90 / 86 % (LIBERO-90 / LIBERO-10)."]
     return "\n".join(lines) + "\n"
