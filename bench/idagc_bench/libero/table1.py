@@ -101,8 +101,8 @@ def train_command(row: str, suite: str, size: Table1Size, data: Path, out: Path,
     flags = list(ROWS[row])
     if "--policy.type=idagc" in flags:
         flags += list(size.model)
-    return [_bin(sizes.train_command(row)), *flags, f"--dataset.repo_id=local/libero_scripted_{suite}", f"--dataset.root={data}",
-            "--dataset.use_imagenet_stats=false", f"--output_dir={out}", f"--steps={size.train_steps}",
+    return [_bin(sizes.train_command(row)), *flags, f"--dataset.repo_id=local/libero_scripted_{suite}",
+            f"--dataset.root={data}", "--dataset.use_imagenet_stats=false", f"--output_dir={out}", f"--steps={size.train_steps}",
             f"--batch_size={size.batch_size}", "--num_workers=0", f"--save_freq={size.train_steps}",
             f"--log_freq={max(1, min(200, size.train_steps))}", "--policy.push_to_hub=false",
             f"--policy.device={size.device}", "--wandb.enable=false", f"--seed={seed}"]
