@@ -2,6 +2,7 @@
 eval_info.json files `lerobot-eval --env.type=libero` writes (their layout in LeRobot 0.6.1)."""
 
 import json
+import sys
 
 from idagc_bench.libero import table1
 from idagc_bench.sizes import slug
@@ -32,3 +33,52 @@ def test_collect_reports_each_seed_their_mean_and_an_interval(tmp_path):
 
 def test_rows_without_an_evaluation_are_left_out(tmp_path):
     assert table1.collect({"libero_90": [9]}, table1.CPU, tmp_path) == {}
+
+
+def plan_one_chain(tmp_path):
+    records, chains = table1.plan({"libero_90": [9, 12]}, table1.CPU, tmp_path)
+    assert [s.name for s in records] == ["record libero_90"]
+    assert len(chains) == len(table1.CPU.rows) * len(table1.CPU.seeds)
+    return chains[0]
+
+
+def test_a_training_cut_by_the_session_end_resumes_from_its_last_save(tmp_path):
+    train, evaluate = plan_one_chain(tmp_path)
+    assert train.marker == train.run_dir / "checkpoints" / "003000" / "pretrained_model" / "config.json"
+    assert table1._command(train) == train.command  # nothing there yet: a new run
+
+    (train.run_dir / "logs").mkdir(parents=True)  # killed before its first save: lerobot-train wants a new dir
+    assert table1._command(train) == train.command and not train.run_dir.exists()
+
+    saved = train.run_dir / "checkpoints" / "last" / "pretrained_model"
+    saved.mkdir(parents=True)
+    (saved / "train_config.json").write_text("{}")
+    cmd = table1._command(train)
+    assert cmd[1:] == [f"--config_path={saved / 'train_config.json'}", "--resume=true"]
+    assert table1._command(evaluate) == evaluate.command
+
+
+def test_a_finished_training_keeps_only_its_final_checkpoint(tmp_path):
+    train, _ = plan_one_chain(tmp_path)
+    for step in ("000500", "001000", "003000"):
+        (train.run_dir / "checkpoints" / step / "pretrained_model").mkdir(parents=True)
+    table1._only_final_checkpoint(train)
+    assert [p.name for p in (train.run_dir / "checkpoints").iterdir()] == ["003000"]
+
+
+def test_chains_run_side_by_side_each_in_order(tmp_path):
+    def touch_stage(name, path):
+        return table1.Stage(name, path, [sys.executable, "-c", f"open({str(path)!r}, 'w').close()"])
+
+    records = [touch_stage("record", tmp_path / "record")]
+    chains = [[touch_stage(f"train {k}", tmp_path / f"train{k}"), touch_stage(f"eval {k}", tmp_path / f"eval{k}")]
+              for k in range(3)]
+    said = []
+    table1.run(records, chains, said.append, jobs=2)
+    assert all(stage.marker.exists() for chain in chains for stage in chain)
+    finished = [m.split(" in ")[0] for m in said if m.startswith("[ok]")]
+    for k in range(3):
+        assert finished.index(f"[ok] train {k}") < finished.index(f"[ok] eval {k}")
+    said.clear()
+    table1.run(records, chains, said.append, jobs=2)
+    assert sorted(said) == sorted(f"[done] {s.name}" for s in records + [s for c in chains for s in c])

@@ -10,15 +10,18 @@ the two rows of Table I are one configuration here. The table therefore reports 
 (what the language conditioning adds) and LeRobot's ACT (no language; the MT-ACT stand-in).
 
     python -m idagc_bench.libero table1 --screen screen_90.json screen_10.json --out runs/libero_table1 --plan
-    python -m idagc_bench.libero table1 --screen screen_90.json screen_10.json --out runs/libero_table1 --size cpu
+    python -m idagc_bench.libero table1 --screen screen_90.json screen_10.json --out runs/libero_table1 --size cpu --jobs 2
 """
 
 from __future__ import annotations
 
 import json
+import shutil
 import subprocess
 import sys
+import threading
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -46,6 +49,7 @@ class Table1Size:
     seeds: tuple[int, ...]
     eval_episodes: int  # per task per seed
     train_steps: int
+    save_every: int  # lerobot-train --save_freq: a run cut by the end of a session resumes from its last save
     batch_size: int
     max_tasks_per_suite: int | None
     rows: tuple[str, ...] = tuple(ROWS)
@@ -57,15 +61,15 @@ class Table1Size:
 # The paper: 50 demonstrations, 128 px, 10 policies per task. This: 30 scripted demonstrations per solved task
 # (init states 20..49), 3 seeds, 20 evaluation episodes per task per seed (init states 0..19).
 PAPER_LIKE = Table1Size("paper", demos_per_task=30, image_size=128, seeds=(1000, 1001, 1002), eval_episodes=20,
-                        train_steps=30000, batch_size=64, max_tasks_per_suite=None, device="cuda")
+                        train_steps=30000, save_every=5000, batch_size=64, max_tasks_per_suite=None, device="cuda")
 # The CPU size: 3 training seeds, as every comparison here needs (a seed moves a task by tens of points).
 CPU = Table1Size("cpu", demos_per_task=20, image_size=64, seeds=(1000, 1001, 1002), eval_episodes=10, train_steps=3000,
-                 batch_size=16, max_tasks_per_suite=5,
+                 save_every=500, batch_size=16, max_tasks_per_suite=5,
                  model=("--policy.dim_model=128", "--policy.n_layers=4", "--policy.dim_feedforward=512",
                         "--policy.head_hidden_dim=256", "--policy.spatial_softmax_keypoints=32"))
 # The test's end to end: one demonstration, 32 px, a few steps; proves the path, measures nothing.
 TINY = Table1Size("tiny", demos_per_task=1, image_size=32, seeds=(1000,), eval_episodes=1, train_steps=2,
-                  batch_size=2, max_tasks_per_suite=1, rows=("IDAGC (no force, no HIE) = BAKU",),
+                  save_every=2, batch_size=2, max_tasks_per_suite=1, rows=("IDAGC (no force, no HIE) = BAKU",),
                   model=("--policy.dim_model=32", "--policy.n_layers=2", "--policy.n_heads=2",
                          "--policy.dim_feedforward=64", "--policy.head_hidden_dim=64",
                          "--policy.spatial_softmax_keypoints=8", "--policy.dropout=0.0"),
@@ -102,10 +106,10 @@ def train_command(row: str, suite: str, size: Table1Size, data: Path, out: Path,
     if "--policy.type=idagc" in flags:
         flags += list(size.model)
     return [_bin(sizes.train_command(row)), *flags, f"--dataset.repo_id=local/libero_scripted_{suite}",
-            f"--dataset.root={data}", "--dataset.use_imagenet_stats=false", f"--output_dir={out}", f"--steps={size.train_steps}",
-            f"--batch_size={size.batch_size}", "--num_workers=0", f"--save_freq={size.train_steps}",
-            f"--log_freq={max(1, min(200, size.train_steps))}", "--policy.push_to_hub=false",
-            f"--policy.device={size.device}", "--wandb.enable=false", f"--seed={seed}"]
+            f"--dataset.root={data}", "--dataset.use_imagenet_stats=false", f"--output_dir={out}",
+            f"--steps={size.train_steps}", f"--batch_size={size.batch_size}", "--num_workers=0",
+            f"--save_freq={size.save_every}", f"--log_freq={max(1, min(200, size.train_steps))}",
+            "--policy.push_to_hub=false", f"--policy.device={size.device}", "--wandb.enable=false", f"--seed={seed}"]
 
 
 def eval_command(suite: str, task_ids: list[int], size: Table1Size, checkpoint: Path, out: Path, seed: int,
@@ -119,37 +123,88 @@ def eval_command(suite: str, task_ids: list[int], size: Table1Size, checkpoint: 
     return cmd + ([f"--env.episode_length={episode_length}"] if episode_length else [])
 
 
+@dataclass(frozen=True)
+class Stage:
+    name: str
+    marker: Path  # exists once the stage is done
+    command: list[str]
+    run_dir: Path | None = None  # a training's output dir: resumed from its last save if it has one
+
+
+def final_checkpoint(run: Path, size: Table1Size) -> Path:
+    """lerobot-train's directory for the checkpoint of the last step (its get_step_identifier)."""
+    return run / "checkpoints" / f"{size.train_steps:0{max(6, len(str(size.train_steps)))}d}" / "pretrained_model"
+
+
 def plan(tasks: dict[str, list[int]], size: Table1Size, out: Path, episode_length: int | None = None):
-    """(name, done-marker, command) for every stage, in order: record per suite, then train and evaluate."""
-    stages = []
+    """The record stage of each suite, then one chain per (suite, row, seed): train, evaluate."""
+    records, chains = [], []
     for suite, ids in tasks.items():
         ids = ids[: size.max_tasks_per_suite] if size.max_tasks_per_suite else ids
         data = out / "data" / suite
-        stages.append((f"record {suite}", data / "meta" / "scripted_libero.json",
-                       record_command(suite, ids, size, data)))
+        records.append(Stage(f"record {suite}", data / "meta" / "scripted_libero.json",
+                             record_command(suite, ids, size, data)))
         for row in size.rows:
             for seed in size.seeds:
                 run = out / "train" / suite / f"{slug(row)}_seed_{seed}"
                 ckpt = run / "checkpoints" / "last" / "pretrained_model"
-                stages.append((f"train {row} {suite} seed {seed}", ckpt / "config.json",
-                               train_command(row, suite, size, data, run, seed)))
                 ev = out / "eval" / suite / f"{slug(row)}_seed_{seed}"
-                stages.append((f"eval {row} {suite} seed {seed}", ev / "eval_info.json",
-                               eval_command(suite, ids, size, ckpt, ev, seed + 100000, episode_length)))
-    return stages
+                chains.append([
+                    Stage(f"train {row} {suite} seed {seed}", final_checkpoint(run, size) / "config.json",
+                          train_command(row, suite, size, data, run, seed), run_dir=run),
+                    Stage(f"eval {row} {suite} seed {seed}", ev / "eval_info.json",
+                          eval_command(suite, ids, size, ckpt, ev, seed + 100000, episode_length))])
+    return records, chains
 
 
-def run(stages, log) -> None:
-    for name, marker, cmd in stages:
-        if marker.exists():
-            log(f"[done] {name}")
-            continue
-        log(f"[run] {name}: {' '.join(cmd)}")
-        start = time.perf_counter()
-        proc = subprocess.run(cmd, stdin=subprocess.DEVNULL, capture_output=True, text=True)
-        if proc.returncode != 0:
-            raise RuntimeError(f"{name} failed ({proc.returncode}):\n{proc.stdout[-4000:]}\n{proc.stderr[-4000:]}")
-        log(f"[ok] {name} in {time.perf_counter() - start:.0f} s")
+def _command(stage: Stage) -> list[str]:
+    """A training that an earlier call left unfinished continues from its last save (lerobot-train wants a new
+    output dir otherwise); any other stage starts over."""
+    if stage.run_dir is not None and stage.run_dir.exists():
+        saved = stage.run_dir / "checkpoints" / "last" / "pretrained_model" / "train_config.json"
+        if saved.is_file():
+            return [stage.command[0], f"--config_path={saved}", "--resume=true"]
+        shutil.rmtree(stage.run_dir)
+    return stage.command
+
+
+def _only_final_checkpoint(stage: Stage) -> None:
+    """Drop the saves kept only for resuming (a CPU run's optimizer state is most of its size)."""
+    if stage.run_dir is None:
+        return
+    final = stage.marker.parent.parent.name
+    for step_dir in (stage.run_dir / "checkpoints").glob("[0-9]*"):
+        if step_dir.name != final:
+            shutil.rmtree(step_dir)
+
+
+def run(records: list[Stage], chains: list[list[Stage]], log, jobs: int = 1) -> None:
+    """The records in order, then the train-evaluate chains, `jobs` at a time (each runs one thread)."""
+    lock = threading.Lock()
+
+    def say(message: str) -> None:
+        with lock:
+            log(message)
+
+    def run_chain(chain: list[Stage]) -> None:
+        for stage in chain:
+            if stage.marker.exists():
+                say(f"[done] {stage.name}")
+                continue
+            cmd = _command(stage)
+            say(f"[run] {stage.name}: {' '.join(cmd)}")
+            start = time.perf_counter()
+            proc = subprocess.run(cmd, stdin=subprocess.DEVNULL, capture_output=True, text=True)
+            if proc.returncode != 0:
+                raise RuntimeError(f"{stage.name} failed ({proc.returncode}):\n{proc.stdout[-4000:]}\n"
+                                   f"{proc.stderr[-4000:]}")
+            _only_final_checkpoint(stage)
+            say(f"[ok] {stage.name} in {time.perf_counter() - start:.0f} s")
+
+    run_chain(records)
+    with ThreadPoolExecutor(max_workers=jobs) as pool:
+        for future in [pool.submit(run_chain, chain) for chain in chains]:
+            future.result()
 
 
 def collect(tasks: dict[str, list[int]], size: Table1Size, out: Path) -> dict:
@@ -196,6 +251,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--min-rate", type=float, default=0.9)
     parser.add_argument("--plan", action="store_true", help="print the stages and exit")
     parser.add_argument("--episode-length", type=int, help="cap on eval steps (default: LeRobot's per suite)")
+    parser.add_argument("--jobs", type=int, default=1, help="trainings and evaluations side by side (one core each)")
 
 
 def main(args) -> int:
@@ -205,12 +261,12 @@ def main(args) -> int:
         print("no task passed the screen", file=sys.stderr)
         return 1
     out = Path(args.out)
-    stages = plan(tasks, size, out, args.episode_length)
+    records, chains = plan(tasks, size, out, args.episode_length)
     if args.plan:
-        for name, marker, cmd in stages:
-            print(f"# {name}{'  (done)' if marker.exists() else ''}\n{' '.join(cmd)}")
+        for stage in records + [stage for chain in chains for stage in chain]:
+            print(f"# {stage.name}{'  (done)' if stage.marker.exists() else ''}\n{' '.join(stage.command)}")
         return 0
-    run(stages, lambda m: print(m, flush=True))
+    run(records, chains, lambda m: print(m, flush=True), args.jobs)
     table = collect(tasks, size, out)
     (out / "table1.json").write_text(json.dumps({"size": size.name, "tasks": tasks, "table": table}, indent=1))
     (out / "table1.md").write_text(markdown(table, tasks, size))
