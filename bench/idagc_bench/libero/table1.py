@@ -129,6 +129,7 @@ class Stage:
     marker: Path  # exists once the stage is done
     command: list[str]
     run_dir: Path | None = None  # a training's output dir: resumed from its last save if it has one
+    fresh_dir: Path | None = None  # what a cut run of the stage left (a half-written dataset): removed first
 
 
 def final_checkpoint(run: Path, size: Table1Size) -> Path:
@@ -143,7 +144,7 @@ def plan(tasks: dict[str, list[int]], size: Table1Size, out: Path, episode_lengt
         ids = ids[: size.max_tasks_per_suite] if size.max_tasks_per_suite else ids
         data = out / "data" / suite
         records.append(Stage(f"record {suite}", data / "meta" / "scripted_libero.json",
-                             record_command(suite, ids, size, data)))
+                             record_command(suite, ids, size, data), fresh_dir=data))
         for row in size.rows:
             for seed in size.seeds:
                 run = out / "train" / suite / f"{slug(row)}_seed_{seed}"
@@ -160,6 +161,8 @@ def plan(tasks: dict[str, list[int]], size: Table1Size, out: Path, episode_lengt
 def _command(stage: Stage) -> list[str]:
     """A training that an earlier call left unfinished continues from its last save (lerobot-train wants a new
     output dir otherwise); any other stage starts over."""
+    if stage.fresh_dir is not None and stage.fresh_dir.exists():
+        shutil.rmtree(stage.fresh_dir)
     if stage.run_dir is not None and stage.run_dir.exists():
         saved = stage.run_dir / "checkpoints" / "last" / "pretrained_model" / "train_config.json"
         if saved.is_file():
