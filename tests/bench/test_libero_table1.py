@@ -37,11 +37,15 @@ def test_rows_without_an_evaluation_are_left_out(tmp_path):
 
 def plan_one_chain(tmp_path):
     records, chains = table1.plan({"libero_90": [9, 12]}, table1.CPU, tmp_path)
-    assert [s.name for s in records] == ["record libero_90"]
-    (records[0].fresh_dir / "meta").mkdir(parents=True)  # a recording cut short: LeRobot would refuse the root
-    assert table1._command(records[0]) == records[0].command and not records[0].fresh_dir.exists()
     assert len(chains) == len(table1.CPU.rows) * len(table1.CPU.seeds)
     return chains[0]
+
+
+def test_a_recording_cut_short_is_made_again(tmp_path):
+    records, _ = table1.plan({"libero_90": [9, 12]}, table1.CPU, tmp_path)
+    assert [s.name for s in records] == ["record libero_90"]
+    (records[0].fresh_dir / "meta").mkdir(parents=True)  # LeRobot would refuse the existing root
+    assert table1._command(records[0]) == records[0].command and not records[0].fresh_dir.exists()
 
 
 def test_a_training_cut_by_the_session_end_resumes_from_its_last_save(tmp_path):

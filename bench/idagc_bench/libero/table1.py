@@ -133,8 +133,10 @@ class Stage:
 
 
 def final_checkpoint(run: Path, size: Table1Size) -> Path:
-    """lerobot-train's directory for the checkpoint of the last step (its get_step_identifier)."""
-    return run / "checkpoints" / f"{size.train_steps:0{max(6, len(str(size.train_steps)))}d}" / "pretrained_model"
+    """lerobot-train's directory for the checkpoint of the last step."""
+    from lerobot.common.train_utils import get_step_identifier  # imports torch: only when a plan is made
+
+    return run / "checkpoints" / get_step_identifier(size.train_steps, size.train_steps) / "pretrained_model"
 
 
 def plan(tasks: dict[str, list[int]], size: Table1Size, out: Path, episode_length: int | None = None):
