@@ -183,9 +183,11 @@ def _only_final_checkpoint(stage: Stage) -> None:
             shutil.rmtree(step_dir)
 
 
-def run(records: list[Stage], chains: list[list[Stage]], log, jobs: int = 1) -> None:
-    """The records in order, then the train-evaluate chains, `jobs` at a time (each runs one thread)."""
+def run(records: list[Stage], chains: list[list[Stage]], log, logs: Path, jobs: int = 1) -> None:
+    """The records in order, then the train-evaluate chains, `jobs` at a time (each runs one thread). Each
+    stage's output goes to `logs/<stage>.log` as it runs: its progress can be followed, and a crash keeps it."""
     lock = threading.Lock()
+    logs.mkdir(parents=True, exist_ok=True)
 
     def say(message: str) -> None:
         with lock:
@@ -197,12 +199,14 @@ def run(records: list[Stage], chains: list[list[Stage]], log, jobs: int = 1) -> 
                 say(f"[done] {stage.name}")
                 continue
             cmd = _command(stage)
-            say(f"[run] {stage.name}: {' '.join(cmd)}")
+            output = logs / f"{slug(stage.name)}.log"
+            say(f"[run] {stage.name} (log {output}): {' '.join(cmd)}")
             start = time.perf_counter()
-            proc = subprocess.run(cmd, stdin=subprocess.DEVNULL, capture_output=True, text=True)
-            if proc.returncode != 0:
-                raise RuntimeError(f"{stage.name} failed ({proc.returncode}):\n{proc.stdout[-4000:]}\n"
-                                   f"{proc.stderr[-4000:]}")
+            with output.open("w") as f:
+                rc = subprocess.run(cmd, stdin=subprocess.DEVNULL, stdout=f, stderr=subprocess.STDOUT).returncode
+            if rc != 0:
+                raise RuntimeError(f"{stage.name} failed ({rc}); the end of {output}:\n"
+                                   f"{output.read_text(errors='replace')[-4000:]}")
             _only_final_checkpoint(stage)
             say(f"[ok] {stage.name} in {time.perf_counter() - start:.0f} s")
 
@@ -271,7 +275,7 @@ def main(args) -> int:
         for stage in records + [stage for chain in chains for stage in chain]:
             print(f"# {stage.name}{'  (done)' if stage.marker.exists() else ''}\n{' '.join(stage.command)}")
         return 0
-    run(records, chains, lambda m: print(m, flush=True), args.jobs)
+    run(records, chains, lambda m: print(m, flush=True), out / "logs", args.jobs)
     table = collect(tasks, size, out)
     (out / "table1.json").write_text(json.dumps({"size": size.name, "tasks": tasks, "table": table}, indent=1))
     (out / "table1.md").write_text(markdown(table, tasks, size))
