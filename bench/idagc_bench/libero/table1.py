@@ -185,7 +185,7 @@ def _only_final_checkpoint(stage: Stage) -> None:
 
 def run(records: list[Stage], chains: list[list[Stage]], log, logs: Path, jobs: int = 1) -> None:
     """The records in order, then the train-evaluate chains, `jobs` at a time (each runs one thread). Each
-    stage's output goes to `logs/<stage>.log` as it runs: its progress can be followed, and a crash keeps it."""
+    stage's output is appended to `logs/<stage>.log` as it runs: its progress can be followed, a crash keeps it."""
     lock = threading.Lock()
     logs.mkdir(parents=True, exist_ok=True)
 
@@ -202,7 +202,8 @@ def run(records: list[Stage], chains: list[list[Stage]], log, logs: Path, jobs: 
             output = logs / f"{slug(stage.name)}.log"
             say(f"[run] {stage.name} (log {output}): {' '.join(cmd)}")
             start = time.perf_counter()
-            with output.open("w") as f:
+            with output.open("a") as f:  # appended: a resumed training keeps the log of its first part
+                print(f"== {time.strftime('%Y-%m-%d %H:%M:%S')} {' '.join(cmd)}", file=f, flush=True)
                 rc = subprocess.run(cmd, stdin=subprocess.DEVNULL, stdout=f, stderr=subprocess.STDOUT).returncode
             if rc != 0:
                 raise RuntimeError(f"{stage.name} failed ({rc}); the end of {output}:\n"
