@@ -33,7 +33,8 @@ class Runner:
         """Run `args` (first item a console script of this venv), output to OUT/logs/<log or name>.log.
 
         `threads` sets OMP_NUM_THREADS for this command (and the ledger says so); None keeps the caller's or 1.
-        `append` adds to the log instead of replacing it (a resumed training continues its run's log).
+        `append` adds to the log instead of replacing it (a resumed training continues its run's log). No stage
+        reads the terminal (`import libero.libero` asks on stdin when its config is missing): stdin is empty.
         """
         args = [str(BIN / args[0]) if (BIN / args[0]).exists() else args[0], *args[1:]]
         log = self.logs / f"{log or name}.log"
@@ -44,7 +45,7 @@ class Runner:
             env["OMP_NUM_THREADS"], prefix = str(threads), f"OMP_NUM_THREADS={threads} "
         start = time.time()
         with open(log, "a" if append else "w") as f:
-            rc = subprocess.run(args, stdout=f, stderr=subprocess.STDOUT, env=env).returncode
+            rc = subprocess.run(args, stdin=subprocess.DEVNULL, stdout=f, stderr=subprocess.STDOUT, env=env).returncode
         self._record({"stage": name, "command": prefix + shlex.join(args), "log": str(log.relative_to(self.out)),
                       "exit_code": rc, "seconds": round(time.time() - start, 1)})
         if rc != 0:

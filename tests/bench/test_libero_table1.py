@@ -5,6 +5,7 @@ import json
 import sys
 
 from idagc_bench.libero import table1
+from idagc_bench.runner import Runner, StageFailed
 from idagc_bench.sizes import slug
 
 
@@ -80,13 +81,13 @@ def test_chains_run_side_by_side_each_in_order(tmp_path):
     chains = [[touch_stage(f"train {k}", tmp_path / f"train{k}"), touch_stage(f"eval {k}", tmp_path / f"eval{k}")]
               for k in range(3)]
     said = []
-    table1.run(records, chains, said.append, tmp_path / "logs", jobs=2)
+    table1.run(records, chains, said.append, Runner(tmp_path), jobs=2)
     assert all(stage.marker.exists() for chain in chains for stage in chain)
     finished = [m.split(" in ")[0] for m in said if m.startswith("[ok]")]
     for k in range(3):
         assert finished.index(f"[ok] train {k}") < finished.index(f"[ok] eval {k}")
     said.clear()
-    table1.run(records, chains, said.append, tmp_path / "logs", jobs=2)
+    table1.run(records, chains, said.append, Runner(tmp_path), jobs=2)
     assert sorted(said) == sorted(f"[done] {s.name}" for s in records + [s for c in chains for s in c])
 
 
@@ -94,11 +95,11 @@ def test_a_failing_stage_names_its_log_and_keeps_its_output(tmp_path):
     crash = "print('step 7 of 9'); raise SystemExit(3)"
     stage = table1.Stage("train broken", tmp_path / "never", [sys.executable, "-c", crash])
     try:
-        table1.run([stage], [], lambda m: None, tmp_path / "logs")
-    except RuntimeError as error:
+        table1.run([stage], [], lambda m: None, Runner(tmp_path))
+    except StageFailed as error:
         message = str(error)
     else:
         raise AssertionError("a failing stage must stop the run")
     log = tmp_path / "logs" / "train_broken.log"
-    assert "(3)" in message and str(log) in message and "step 7 of 9" in message
+    assert "(exit 3)" in message and str(log) in message and "step 7 of 9" in message
     assert "step 7 of 9" in log.read_text()

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import json
 import shutil
-import subprocess
 import sys
 import threading
 import time
@@ -27,6 +26,7 @@ from pathlib import Path
 
 from .. import sizes
 from ..results import bootstrap_interval
+from ..runner import Runner
 from ..sizes import METHODS, policy_flags, slug
 
 # The flags a LIBERO dataset needs on top of a method's: its actions are OSC deltas, not EE poses (no state
@@ -183,11 +183,11 @@ def _only_final_checkpoint(stage: Stage) -> None:
             shutil.rmtree(step_dir)
 
 
-def run(records: list[Stage], chains: list[list[Stage]], log, logs: Path, jobs: int = 1) -> None:
+def run(records: list[Stage], chains: list[list[Stage]], log, runner: Runner, jobs: int = 1) -> None:
     """The records in order, then the train-evaluate chains, `jobs` at a time (each runs one thread). Each
-    stage's output is appended to `logs/<stage>.log` as it runs: its progress can be followed, a crash keeps it."""
+    stage's output is appended to the runner's `logs/<stage>.log` as it runs (a resumed training keeps the log of
+    its first part), and its command goes into the runner's ledger."""
     lock = threading.Lock()
-    logs.mkdir(parents=True, exist_ok=True)
 
     def say(message: str) -> None:
         with lock:
@@ -199,15 +199,10 @@ def run(records: list[Stage], chains: list[list[Stage]], log, logs: Path, jobs: 
                 say(f"[done] {stage.name}")
                 continue
             cmd = _command(stage)
-            output = logs / f"{slug(stage.name)}.log"
-            say(f"[run] {stage.name} (log {output}): {' '.join(cmd)}")
+            name = slug(stage.name)
+            say(f"[run] {stage.name} (log {runner.logs / f'{name}.log'}): {' '.join(cmd)}")
             start = time.perf_counter()
-            with output.open("a") as f:  # appended: a resumed training keeps the log of its first part
-                print(f"== {time.strftime('%Y-%m-%d %H:%M:%S')} {' '.join(cmd)}", file=f, flush=True)
-                rc = subprocess.run(cmd, stdin=subprocess.DEVNULL, stdout=f, stderr=subprocess.STDOUT).returncode
-            if rc != 0:
-                raise RuntimeError(f"{stage.name} failed ({rc}); the end of {output}:\n"
-                                   f"{output.read_text(errors='replace')[-4000:]}")
+            runner.run(name, cmd, append=True)
             _only_final_checkpoint(stage)
             say(f"[ok] {stage.name} in {time.perf_counter() - start:.0f} s")
 
@@ -276,7 +271,7 @@ def main(args) -> int:
         for stage in records + [stage for chain in chains for stage in chain]:
             print(f"# {stage.name}{'  (done)' if stage.marker.exists() else ''}\n{' '.join(stage.command)}")
         return 0
-    run(records, chains, lambda m: print(m, flush=True), out / "logs", args.jobs)
+    run(records, chains, lambda m: print(m, flush=True), Runner(out), args.jobs)
     table = collect(tasks, size, out)
     (out / "table1.json").write_text(json.dumps({"size": size.name, "tasks": tasks, "table": table}, indent=1))
     (out / "table1.md").write_text(markdown(table, tasks, size))
