@@ -42,7 +42,7 @@ def source_hash(module: str) -> str:
     return digest.hexdigest()
 
 
-def _version(package: str) -> str:
+def version_of(package: str) -> str:
     try:
         return version(package)
     except PackageNotFoundError:
@@ -65,7 +65,7 @@ def fingerprint(size: RunSize, method: str, seed: int, train_episodes: list[int]
                    "seed": size.record_seed, "image_size": size.image_size, "action_noise": size.action_noise,
                    "settle_steps": size.settle_steps, "video": size.video},
         "code": {m: source_hash(m) for m in (ENV_PACKAGE, *POLICY_SOURCES[policy_type])},
-        "versions": {p: _version(p) for p in VERSIONS},
+        "versions": {p: version_of(p) for p in VERSIONS},
     }
     if seed == TRAIN_SEED and WRITING in size.tasks:  # these runs also write in closed loop (Figs. 7-8)
         parts["writing"] = {"seeds": size.phri_seeds_per_profile, "profiles": list(size.phri_profiles),
@@ -80,14 +80,18 @@ def path_of(kept: Path, method: str, seed: int) -> Path:
 def load(kept: Path, method: str, seed: int, expected: dict) -> tuple[dict | None, str]:
     """(result, why): the kept result of this run ({"rows": ..., maybe "writing": ...}) where its fingerprint
     equals `expected`, else None and the fingerprint's parts that differ (or that nothing is kept)."""
-    path = path_of(kept, method, seed)
+    return load_file(path_of(kept, method, seed), expected, ("rows", "writing"))
+
+
+def load_file(path: Path, expected: dict, fields: tuple[str, ...]) -> tuple[dict | None, str]:
+    """(the kept entry's `fields`, why) where the file's fingerprint equals `expected`, else (None, why not)."""
     if not path.is_file():
         return None, f"nothing kept at {path}"
     entry = json.loads(path.read_text())
     differ = _differences(entry["fingerprint"], expected)
     if differ:
         return None, f"{path} was measured with other {', '.join(differ)}"
-    result = {k: entry[k] for k in ("rows", "writing") if k in entry}
+    result = {k: entry[k] for k in fields if k in entry}
     return result, f"{path}, measured at {entry['commit'][:12]} on {entry['measured_utc']}"
 
 
@@ -106,10 +110,14 @@ def _differences(kept: dict, expected: dict) -> list[str]:
 def save(kept: Path, method: str, seed: int, expected: dict, result: dict) -> Path:
     """Keep one finished run's result under its fingerprint: {"rows": {row: stage_eval's results}} and, for
     TRAIN_SEED's runs, "writing" (its WritingAssist episodes)."""
-    kept.mkdir(parents=True, exist_ok=True)
-    path = path_of(kept, method, seed)
-    entry = {"method": method, "seed": seed, "commit": commit(),
-             "measured_utc": time.strftime("%Y-%m-%d %H:%M", time.gmtime()), "fingerprint": expected, **result}
+    return save_file(path_of(kept, method, seed), expected, result, {"method": method, "seed": seed})
+
+
+def save_file(path: Path, expected: dict, result: dict, name: dict | None = None) -> Path:
+    """Write `result` with what it is (`name`), the commit, the time and `expected` as its fingerprint."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    entry = {**(name or {}), "commit": commit(), "measured_utc": time.strftime("%Y-%m-%d %H:%M", time.gmtime()),
+             "fingerprint": expected, **result}
     tmp = path.with_suffix(".tmp")
     tmp.write_text(json.dumps(entry, indent=1) + "\n")
     tmp.replace(path)  # a report killed mid-write leaves the old file or none, never half of one

@@ -3,6 +3,7 @@ eval_info.json files `lerobot-eval --env.type=libero` writes (their layout in Le
 
 import json
 import sys
+from dataclasses import replace
 
 from idagc_bench.libero import table1
 from idagc_bench.runner import Runner, StageFailed
@@ -103,3 +104,44 @@ def test_a_failing_stage_names_its_log_and_keeps_its_output(tmp_path):
     log = tmp_path / "logs" / "train_broken.log"
     assert "(exit 3)" in message and str(log) in message and "step 7 of 9" in message
     assert "step 7 of 9" in log.read_text()
+
+
+def test_a_kept_evaluation_comes_back_only_for_the_same_experiment(tmp_path):
+    out, kept = tmp_path / "out", tmp_path / "kept"
+    _, chains = table1.plan({"libero_90": [9, 12]}, table1.CPU, out)
+    first = chains[0]
+    write_eval_info(first[-1].marker.parent, [[1, 0, 1], [1, 1, 0]])
+    path = table1.save_kept(first, kept, out)
+    assert json.loads(path.read_text())["eval_info"]["per_task"][1]["metrics"]["successes"] == [1, 1, 0]
+
+    again = tmp_path / "elsewhere"  # another machine's folder: the fingerprint holds no path
+    _, chains = table1.plan({"libero_90": [9, 12]}, table1.CPU, again)
+    said = []
+    table1.restore_kept(chains, kept, again, said.append)
+    assert said[0].startswith(f"[kept] {chains[0][-1].name}")
+    assert all(m.startswith("[to run]") for m in said[1:]) and len(said) == len(chains)
+    cell = table1.collect({"libero_90": [9, 12]}, table1.CPU, again)[table1.CPU.rows[0]]["libero_90"]
+    assert cell["seeds"] == [100.0 * 4 / 6]
+
+    longer = replace(table1.CPU, train_steps=2 * table1.CPU.train_steps)
+    _, chains = table1.plan({"libero_90": [9, 12]}, longer, tmp_path / "longer")
+    said.clear()
+    table1.restore_kept(chains[:1], kept, tmp_path / "longer", said.append)
+    assert said[0].startswith("[to run]") and "other train" in said[0] and not chains[0][-1].marker.exists()
+
+
+def test_a_recording_no_unfinished_chain_reads_is_skipped(tmp_path):
+    def touch_stage(name, path, needs=None):
+        return table1.Stage(name, path, [sys.executable, "-c", f"open({str(path)!r}, 'w').close()"], needs=needs)
+
+    record = touch_stage("record", tmp_path / "record")
+    chain = [touch_stage("train", tmp_path / "train", needs=record), touch_stage("eval", tmp_path / "eval")]
+    chain[-1].marker.write_text("{}")  # a kept evaluation
+    said, finished = [], []
+    table1.run([record], [chain], said.append, Runner(tmp_path), on_done=finished.append)
+    assert not record.marker.exists() and not chain[0].marker.exists() and finished == []
+    assert said == ["[skipped] record: every chain that reads it is done",
+                    "[skipped] train: its chain's evaluation is done", "[done] eval"]
+    chain[-1].marker.unlink()
+    table1.run([record], [chain], said.append, Runner(tmp_path), on_done=finished.append)
+    assert record.marker.exists() and chain[-1].marker.exists() and finished == [chain]

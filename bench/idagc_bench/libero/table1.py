@@ -10,7 +10,8 @@ the two rows of Table I are one configuration here. The table therefore reports 
 (what the language conditioning adds) and LeRobot's ACT (no language; the MT-ACT stand-in).
 
     python -m idagc_bench.libero table1 --screen screen_90.json screen_10.json --out runs/libero_table1 --plan
-    python -m idagc_bench.libero table1 --screen screen_90.json screen_10.json --out runs/libero_table1 --size cpu --jobs 2
+    python -m idagc_bench.libero table1 --screen screen_90.json screen_10.json --out runs/libero_table1 --size cpu --jobs 2 \
+        --kept-runs docs/results/libero/runs
 """
 
 from __future__ import annotations
@@ -24,15 +25,15 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
-from .. import sizes
+from .. import kept_runs, sizes
 from ..results import bootstrap_interval
 from ..runner import Runner
 from ..sizes import METHODS, policy_flags, slug
 
-# The flags a LIBERO dataset needs on top of a method's: its actions are OSC deltas, not EE poses (no state
-# anchors, so no goal relative to the EE either), and it runs at 20 Hz.
+# The flags a LIBERO dataset needs on top of BAKU's (which has no goal head, that needs the anchors): its
+# actions are OSC deltas, not EE poses (no state anchors), and it runs at 20 Hz.
 LIBERO_IDAGC_FLAGS = policy_flags({"extras.action_anchor_state_indices": "[]", "extras.action_offset_scales": "[]",
-                                   "extras.goal_weight": 0, "acting.control_rate_hz": 20})
+                                   "acting.control_rate_hz": 20})
 ROWS = {
     "IDAGC (no force, no HIE) = BAKU": METHODS["BAKU"] + LIBERO_IDAGC_FLAGS,
     "IDAGC without FiLM": METHODS["BAKU"] + LIBERO_IDAGC_FLAGS + ["--policy.use_film=false"],
@@ -130,6 +131,7 @@ class Stage:
     command: list[str]
     run_dir: Path | None = None  # a training's output dir: resumed from its last save if it has one
     fresh_dir: Path | None = None  # what a cut run of the stage left (a half-written dataset): removed first
+    needs: "Stage | None" = None  # the recording a training reads
 
 
 def final_checkpoint(run: Path, size: Table1Size) -> Path:
@@ -145,8 +147,9 @@ def plan(tasks: dict[str, list[int]], size: Table1Size, out: Path, episode_lengt
     for suite, ids in tasks.items():
         ids = ids[: size.max_tasks_per_suite] if size.max_tasks_per_suite else ids
         data = out / "data" / suite
-        records.append(Stage(f"record {suite}", data / "meta" / "scripted_libero.json",
-                             record_command(suite, ids, size, data), fresh_dir=data))
+        record = Stage(f"record {suite}", data / "meta" / "scripted_libero.json",
+                       record_command(suite, ids, size, data), fresh_dir=data)
+        records.append(record)
         for row in size.rows:
             for seed in size.seeds:
                 run = out / "train" / suite / f"{slug(row)}_seed_{seed}"
@@ -154,7 +157,7 @@ def plan(tasks: dict[str, list[int]], size: Table1Size, out: Path, episode_lengt
                 ev = out / "eval" / suite / f"{slug(row)}_seed_{seed}"
                 chains.append([
                     Stage(f"train {row} {suite} seed {seed}", final_checkpoint(run, size) / "config.json",
-                          train_command(row, suite, size, data, run, seed), run_dir=run),
+                          train_command(row, suite, size, data, run, seed), run_dir=run, needs=record),
                     Stage(f"eval {row} {suite} seed {seed}", ev / "eval_info.json",
                           eval_command(suite, ids, size, ckpt, ev, seed + 100000, episode_length))])
     return records, chains
@@ -183,18 +186,21 @@ def _only_final_checkpoint(stage: Stage) -> None:
             shutil.rmtree(step_dir)
 
 
-def run(records: list[Stage], chains: list[list[Stage]], log, runner: Runner, jobs: int = 1) -> None:
-    """The records in order, then the train-evaluate chains, `jobs` at a time (each runs one thread). Each
-    stage's output is appended to the runner's `logs/<stage>.log` as it runs (a resumed training keeps the log of
-    its first part), and its command goes into the runner's ledger."""
+def run(records: list[Stage], chains: list[list[Stage]], log, runner: Runner, jobs: int = 1,
+        on_done=None) -> None:
+    """The records that an unfinished chain reads, in order, then the train-evaluate chains, `jobs` at a time
+    (each runs one thread). A chain whose last stage is done is skipped whole (its evaluation may be a kept
+    one); `on_done(chain)` follows each chain this call finishes. Each stage's output is appended to the
+    runner's `logs/<stage>.log` as it runs (a resumed training keeps the log of its first part), and its command
+    goes into the runner's ledger."""
     lock = threading.Lock()
 
     def say(message: str) -> None:
         with lock:
             log(message)
 
-    def run_chain(chain: list[Stage]) -> None:
-        for stage in chain:
+    def run_stages(stages: list[Stage]) -> None:
+        for stage in stages:
             if stage.marker.exists():
                 say(f"[done] {stage.name}")
                 continue
@@ -206,10 +212,77 @@ def run(records: list[Stage], chains: list[list[Stage]], log, runner: Runner, jo
             _only_final_checkpoint(stage)
             say(f"[ok] {stage.name} in {time.perf_counter() - start:.0f} s")
 
-    run_chain(records)
+    def run_chain(chain: list[Stage]) -> None:
+        if chain[-1].marker.exists():
+            for stage in chain:
+                say(f"[done] {stage.name}" if stage.marker.exists() else
+                    f"[skipped] {stage.name}: its chain's evaluation is done")
+            return
+        run_stages(chain)
+        if on_done is not None:
+            on_done(chain)
+
+    readers = {id(r): [c for c in chains if any(s.needs is r for s in c)] for r in records}
+    for record in records:
+        if readers[id(record)] and all(c[-1].marker.exists() for c in readers[id(record)]):
+            say(f"[skipped] {record.name}: every chain that reads it is done")
+        else:
+            run_stages([record])
     with ThreadPoolExecutor(max_workers=jobs) as pool:
         for future in [pool.submit(run_chain, chain) for chain in chains]:
             future.result()
+
+
+# What a chain's evaluation depends on besides its commands and code: the versions of what simulates and trains.
+LIBERO_VERSIONS = (*kept_runs.VERSIONS, "robosuite", "hf-libero")
+EVAL_OVERALL = ("pc_success", "n_episodes", "avg_max_reward")  # all that collect and a reader of the table need
+
+
+def fingerprint(chain: list[Stage], out: Path) -> dict:
+    """Everything a chain's evaluation depends on, without this machine's paths (the program's folder, OUT):
+    two chains with equal fingerprints are the same experiment, since recording, training and evaluation are
+    seeded."""
+    train, evaluate = chain
+
+    def portable(cmd: list[str]) -> list[str]:
+        return [Path(cmd[0]).name, *(arg.replace(str(out), "OUT") for arg in cmd[1:])]
+
+    policy_type = next(a.split("=", 1)[1] for a in train.command if a.startswith("--policy.type="))
+    return {"record": portable(train.needs.command), "train": portable(train.command),
+            "eval": portable(evaluate.command),
+            "code": {m: kept_runs.source_hash(m) for m in ("idagc_bench.libero", *kept_runs.POLICY_SOURCES[policy_type])},
+            "versions": {p: kept_runs.version_of(p) for p in LIBERO_VERSIONS}}
+
+
+def kept_path(kept: Path, chain: list[Stage]) -> Path:
+    run = chain[-1].marker.parent  # OUT/eval/<suite>/<row>_seed_<seed>
+    return kept / f"{run.parent.name}_{run.name}.json"
+
+
+def restore_kept(chains: list[list[Stage]], kept: Path, out: Path, log) -> None:
+    """Each unfinished chain with a kept evaluation of the same fingerprint gets its eval_info.json back, so
+    `run` skips it (and the recording once no chain reads it): a table measured across sessions whose
+    machines keep nothing but git."""
+    for chain in chains:
+        if chain[-1].marker.exists():
+            continue
+        entry, why = kept_runs.load_file(kept_path(kept, chain), fingerprint(chain, out), ("eval_info",))
+        if entry is None:
+            log(f"[to run] {chain[-1].name}: {why}")
+            continue
+        chain[-1].marker.parent.mkdir(parents=True, exist_ok=True)
+        chain[-1].marker.write_text(json.dumps(entry["eval_info"], indent=1))
+        log(f"[kept] {chain[-1].name}: taken from {why}")
+
+
+def save_kept(chain: list[Stage], kept: Path, out: Path) -> Path:
+    """Keep a finished chain's per-episode successes under its fingerprint (a small JSON to commit)."""
+    info = json.loads(chain[-1].marker.read_text())
+    eval_info = {"overall": {k: info["overall"][k] for k in EVAL_OVERALL if k in info["overall"]},
+                 "per_task": [{**{k: t[k] for k in ("task_group", "task_id") if k in t},
+                               "metrics": {"successes": t["metrics"]["successes"]}} for t in info["per_task"]]}
+    return kept_runs.save_file(kept_path(kept, chain), fingerprint(chain, out), {"eval_info": eval_info},
+                               {"stage": chain[-1].name})
 
 
 def collect(tasks: dict[str, list[int]], size: Table1Size, out: Path) -> dict:
@@ -257,6 +330,8 @@ def add_arguments(parser) -> None:
     parser.add_argument("--plan", action="store_true", help="print the stages and exit")
     parser.add_argument("--episode-length", type=int, help="cap on eval steps (default: LeRobot's per suite)")
     parser.add_argument("--jobs", type=int, default=1, help="trainings and evaluations side by side (one core each)")
+    parser.add_argument("--kept-runs", help="folder of finished evaluations to take, and keep new ones in, while "
+                                            "their fingerprint matches (e.g. docs/results/libero/runs, to commit)")
 
 
 def main(args) -> int:
@@ -271,7 +346,14 @@ def main(args) -> int:
         for stage in records + [stage for chain in chains for stage in chain]:
             print(f"# {stage.name}{'  (done)' if stage.marker.exists() else ''}\n{' '.join(stage.command)}")
         return 0
-    run(records, chains, lambda m: print(m, flush=True), Runner(out), args.jobs)
+    def log(message: str) -> None:
+        print(message, flush=True)
+
+    kept = Path(args.kept_runs) if args.kept_runs else None
+    if kept is not None:
+        restore_kept(chains, kept, out, log)
+    run(records, chains, log, Runner(out), args.jobs,
+        on_done=None if kept is None else lambda chain: log(f"[kept] {save_kept(chain, kept, out)}"))
     table = collect(tasks, size, out)
     (out / "table1.json").write_text(json.dumps({"size": size.name, "tasks": tasks, "table": table}, indent=1))
     (out / "table1.md").write_text(markdown(table, tasks, size))
