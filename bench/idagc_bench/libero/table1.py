@@ -233,7 +233,10 @@ def run(records: list[Stage], chains: list[list[Stage]], log, runner: Runner, jo
             future.result()
 
 
-# What a chain's evaluation depends on besides its commands and code: the versions of what simulates and trains.
+# What a chain's evaluation depends on besides its commands: the code that makes the demonstrations (not this
+# module, whose tables may change without changing a number), the policy's, and the versions of what simulates
+# and trains.
+RECORDING_SOURCES = ("idagc_bench.libero.controller", "idagc_bench.libero.record", "idagc_bench.libero.sim")
 LIBERO_VERSIONS = (*kept_runs.VERSIONS, "robosuite", "hf-libero")
 EVAL_OVERALL = ("pc_success", "n_episodes", "avg_max_reward")  # all that collect and a reader of the table need
 
@@ -250,7 +253,7 @@ def fingerprint(chain: list[Stage], out: Path) -> dict:
     policy_type = next(a.split("=", 1)[1] for a in train.command if a.startswith("--policy.type="))
     return {"record": portable(train.needs.command), "train": portable(train.command),
             "eval": portable(evaluate.command),
-            "code": {m: kept_runs.source_hash(m) for m in ("idagc_bench.libero", *kept_runs.POLICY_SOURCES[policy_type])},
+            "code": {m: kept_runs.source_hash(m) for m in (*RECORDING_SOURCES, *kept_runs.POLICY_SOURCES[policy_type])},
             "versions": {p: kept_runs.version_of(p) for p in LIBERO_VERSIONS}}
 
 
@@ -346,6 +349,7 @@ def main(args) -> int:
         for stage in records + [stage for chain in chains for stage in chain]:
             print(f"# {stage.name}{'  (done)' if stage.marker.exists() else ''}\n{' '.join(stage.command)}")
         return 0
+
     def log(message: str) -> None:
         print(message, flush=True)
 
