@@ -233,10 +233,11 @@ def run(records: list[Stage], chains: list[list[Stage]], log, runner: Runner, jo
             future.result()
 
 
-# What a chain's evaluation depends on besides its commands: the code that makes the demonstrations (not this
-# module, whose tables may change without changing a number), the policy's, and the versions of what simulates
-# and trains.
-RECORDING_SOURCES = ("idagc_bench.libero.controller", "idagc_bench.libero.record", "idagc_bench.libero.sim")
+# What a chain's evaluation depends on besides its commands: the code that makes the demonstrations (with the
+# CLI, whose defaults such as the first init state are not in the record command; not this module, whose tables
+# may change without changing a number), the policy's, and the versions of what simulates and trains.
+RECORDING_SOURCES = ("idagc_bench.libero.cli", "idagc_bench.libero.controller", "idagc_bench.libero.record",
+                     "idagc_bench.libero.sim")
 LIBERO_VERSIONS = (*kept_runs.VERSIONS, "robosuite", "hf-libero")
 EVAL_OVERALL = ("pc_success", "n_episodes", "avg_max_reward")  # all that collect and a reader of the table need
 
