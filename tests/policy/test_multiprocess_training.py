@@ -47,7 +47,8 @@ def test_two_process_training_on_cpu(recorded_dataset, tiny_train_flags, tmp_pat
             "--steps=4", "--save_freq=4", "--log_freq=2", "--wandb.enable=false", *tiny_train_flags,
         ]
         returncode, log = _launch(args, env, timeout=240)
-        saved = (output_dir / "checkpoints" / "000004" / "training_state" / "training_step.json").is_file()
+        step_file = output_dir / "checkpoints" / "000004" / "training_state" / "training_step.json"
+        saved = step_file.is_file()
         # torch's gloo process group can deadlock at exit after the last checkpoint (its destructor joins a
         # worker thread that waits for the GIL, pytorch#56297): one more run tells that from a hang of ours.
         if returncode is None and saved and attempt == 0:
@@ -56,7 +57,7 @@ def test_two_process_training_on_cpu(recorded_dataset, tiny_train_flags, tmp_pat
     assert returncode == 0, f"exit {returncode} (None: killed after 240 s, checkpoint saved: {saved})\n{log[-4000:]}"
     assert "Effective batch size: 2 x 2 = 4" in log, "the effective batch must count both processes"
     model_dir = output_dir / "checkpoints" / "last" / "pretrained_model"
-    state = json.loads((output_dir / "checkpoints" / "000004" / "training_state" / "training_step.json").read_text())
+    state = json.loads(step_file.read_text())
     assert state["step"] == 4
 
     from lerobot_policy_idagc import IDAGCPolicy
