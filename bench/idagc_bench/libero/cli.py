@@ -53,10 +53,13 @@ def _screen(args) -> int:
 
 
 def _record(args) -> int:
-    from .record import record
+    from .record import default_render_workers, record
 
+    workers = default_render_workers() if args.render_workers is None else args.render_workers
+    if workers < 1:
+        raise SystemExit(f"--render-workers must be at least 1, got {workers}")
     summary = record(_tasks(args.tasks), args.episodes, Path(args.root), args.repo_id, args.image_size,
-                     video=not args.no_video, first_init_state=args.first_init_state)
+                     video=not args.no_video, first_init_state=args.first_init_state, render_workers=workers)
     print(json.dumps(asdict(summary), indent=1))
     return 0
 
@@ -92,6 +95,8 @@ def main(argv: list[str] | None = None) -> int:
     r.add_argument("--repo-id", default="local/libero_scripted")
     r.add_argument("--image-size", type=int, default=128)
     r.add_argument("--no-video", action="store_true", help="PNG frames instead of video")
+    r.add_argument("--render-workers", type=int, default=None,
+                   help="processes that render the replay (default: one per core)")
     r.add_argument("--first-init-state", type=int, default=20,
                    help="episode k starts from init state first+k; lerobot-eval uses 0, 1, ...")
     r.set_defaults(func=_record)

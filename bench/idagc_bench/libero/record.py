@@ -16,6 +16,8 @@ Only successful episodes are kept.
 from __future__ import annotations
 
 import json
+import multiprocessing
+import os
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -120,10 +122,11 @@ class RecordSummary:
 
 def record(tasks: list[TaskRef], episodes: int, root: Path, repo_id: str, image_size: int = 128,
            video: bool = True, first_init_state: int = 20, max_attempts: int | None = None,
-           params: ControllerParams | None = None) -> RecordSummary:
+           params: ControllerParams | None = None, render_workers: int = 1) -> RecordSummary:
     """`episodes` successful scripted episodes per task into a new LeRobotDataset at `root`. Episode k of a task
     starts from init state first_init_state + k (cycling through the task's 50), failures are skipped; LeRobot's
-    eval uses init states 0, 1, ... so the default 20 keeps the first 20 for evaluation."""
+    eval uses init states 0, 1, ... so the default 20 keeps the first 20 for evaluation. `render_workers`
+    processes render the replay (the frames do not depend on how many), written in episode order."""
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
     from .sim import n_init_states
@@ -132,6 +135,8 @@ def record(tasks: list[TaskRef], episodes: int, root: Path, repo_id: str, image_
     dataset = LeRobotDataset.create(repo_id, FPS, dataset_features(image_size, video), root=root,
                                     robot_type="panda", use_videos=video)
     summary = RecordSummary(str(root))
+    # Spawned, not forked: a forked child would share the parent's MuJoCo and EGL state.
+    pool = multiprocessing.get_context("spawn").Pool(render_workers) if render_workers > 1 else None
     try:
         for ref in tasks:
             language = task_language(ref)
@@ -148,22 +153,48 @@ def record(tasks: list[TaskRef], episodes: int, root: Path, repo_id: str, image_
             finally:
                 physics.close()
             start = time.perf_counter()
-            renderer = ReplayRenderer(ref, image_size)
-            try:
-                for ep in kept_episodes:
-                    for state, action in zip(ep.states, ep.actions, strict=True):
-                        frame = renderer.frame(state)
-                        dataset.add_frame({**frame, "action": action, "task": language})
-                    dataset.save_episode(parallel_encoding=False)
-                    summary.frames += ep.steps
-            finally:
-                renderer.close()
+            jobs = [(ref, image_size, ep.states) for ep in kept_episodes]
+            rendered = pool.imap(render_episode, jobs) if pool else map(render_episode, jobs)
+            for ep, frames in zip(kept_episodes, rendered, strict=True):
+                for frame, action in zip(frames, ep.actions, strict=True):
+                    dataset.add_frame({**frame, "action": action, "task": language})
+                dataset.save_episode(parallel_encoding=False)
+                summary.frames += ep.steps
             summary.render_seconds += time.perf_counter() - start
             summary.kept[str(ref)] = len(kept_episodes)
             summary.attempts[str(ref)] = attempts
     finally:
+        if pool:
+            pool.terminate()
+        _close_renderer()
         dataset.finalize()
     (root / "meta" / "scripted_libero.json").write_text(json.dumps(
         {**asdict(summary), "first_init_state": first_init_state,
          "controller": asdict(params or ControllerParams())}, indent=2))
     return summary
+
+
+def default_render_workers() -> int:
+    """Every core: rendering is most of a recording's time, and nothing else runs beside it."""
+    return len(os.sched_getaffinity(0))
+
+
+_renderer: tuple[tuple[TaskRef, int], ReplayRenderer] | None = None  # this process's, kept across episodes
+
+
+def render_episode(job: tuple[TaskRef, int, np.ndarray]) -> list[dict]:
+    """The replayed frames of one episode's saved states; a process keeps its renderer while the task and size
+    stay (making one takes seconds)."""
+    global _renderer
+    ref, size, states = job
+    if _renderer is None or _renderer[0] != (ref, size):
+        _close_renderer()
+        _renderer = ((ref, size), ReplayRenderer(ref, size))
+    return [_renderer[1].frame(state) for state in states]
+
+
+def _close_renderer() -> None:
+    global _renderer
+    if _renderer is not None:
+        _renderer[1].close()
+        _renderer = None
