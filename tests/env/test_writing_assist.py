@@ -121,6 +121,18 @@ def test_a_robot_that_holds_still_reaches_no_stage(make_env, rollout):
     assert all(info["mode"] == MODE_AUTONOMOUS for _, info in steps)  # the hand waits for the marker
 
 
+def test_an_episode_cut_while_the_marker_is_held_leaves_the_next_one_whole(make_env, rollout):
+    # lerobot-eval resets an env whose last episode (or the one it ran on after finishing) ended holding the
+    # marker: the held marker collides with nothing, and the next episode must not inherit that.
+    env = make_env(TASK)
+    steps = rollout(env, seed=0)
+    held = next(i for i, (_, info) in enumerate(steps) if info["stages_reached"] >= 1)
+    cut = rollout(env, seed=0, max_steps=held + 3)
+    assert env.unwrapped.sim.held_object is not None and cut[-1][1]["stages_reached"] >= 1
+    info = rollout(env, seed=1)[-1][1]
+    assert info["is_success"] and info["stages_reached"] == 4
+
+
 def test_same_seed_same_episode_bit_exact(make_env, rollout):
     runs = [rollout(make_env(TASK, human_profile="conflicting"), seed=5, max_steps=120) for _ in range(2)]
     for (obs_a, info_a), (obs_b, info_b) in zip(*runs, strict=True):
