@@ -118,8 +118,10 @@ class UR5Sim:
         mujoco.mj_resetData(m, d)
         d.qpos[:ARM_DOF] = q_arm
         d.eq_active[self.grasp_eq] = 0
-        if self.held_object is not None:  # an episode ended holding it: it collides again (the marker's
-            self._set_collisions(self.held_object, True)  # placing does not restore that, an object's does)
+        # An episode that ended holding an object left its collisions off; placing a shape object sets them
+        # anew, placing the marker does not.
+        if self.held_object is not None:
+            self._set_collisions(self.held_object, True)
         self.held_object = None
         self.gripper_command = 0.0
         self.contact_obstacle = False
