@@ -4,8 +4,9 @@ import pyarrow.parquet as pq
 
 
 def _record(run_in_libero_venv, root, workers: int):
-    proc = run_in_libero_venv(["-m", "idagc_bench.libero", "record", "--tasks", "libero_90:46", "--episodes", "2",
-                               "--root", str(root), "--image-size", "32", "--no-video",
+    # Task 70's scripted episodes are among the shortest (about 106 steps; 10 of 10 from init states 0-9).
+    proc = run_in_libero_venv(["-m", "idagc_bench.libero", "record", "--tasks", "libero_90:70", "--episodes", "2",
+                               "--first-init-state", "0", "--root", str(root), "--image-size", "32", "--no-video",
                                "--render-workers", str(workers)], timeout=600)
     assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-4000:]
     files = sorted((root / "data").rglob("*.parquet"))
