@@ -120,9 +120,7 @@ class UR5Sim:
         d.eq_active[self.grasp_eq] = 0
         # An episode that ended holding an object left its collisions off; placing a shape object sets them
         # anew, placing the marker does not.
-        if self.held_object is not None:
-            self._set_collisions(self.held_object, True)
-        self.held_object = None
+        self._release()
         self.gripper_command = 0.0
         self.contact_obstacle = False
         self.human = human
@@ -284,10 +282,7 @@ class UR5Sim:
 
     def _update_grasp(self) -> None:
         if self.gripper_command < 0.5:
-            if self.held_object is not None:
-                self._set_collisions(self.held_object, True)
-                self.data.eq_active[self.grasp_eq] = 0
-                self.held_object = None
+            self._release()
             return
         if self.held_object is not None:
             return
@@ -295,6 +290,13 @@ class UR5Sim:
             if fingers == 0b11:
                 self._weld(name)
                 return
+
+    def _release(self) -> None:
+        """Let go of the held object, if any: the weld off, its collisions back on."""
+        if self.held_object is not None:
+            self._set_collisions(self.held_object, True)
+            self.data.eq_active[self.grasp_eq] = 0
+            self.held_object = None
 
     def _weld(self, name: str) -> None:
         """Attach `name` to the tool at its current relative pose."""
