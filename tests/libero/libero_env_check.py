@@ -1,5 +1,6 @@
 """Run by test_libero_env.py with .venv-libero's Python: LeRobot's libero env, built as lerobot-eval builds it,
-stepped a few times offline; the policy-facing features; the recorder's replay equal to the env's frames."""
+stepped a few times offline; the policy-facing features; the recorder's replay equal to the env's frames,
+rendered in one process or split across two."""
 
 import json
 import os
@@ -57,7 +58,31 @@ def main() -> None:
     physics = PhysicsEnv(TaskRef(SUITE, TASK_ID))
     physics.reset(0)
     out["physics_reset_diff"] = float(np.abs(physics.sim_state() - reset_state).max())
+
+    # The replay split across spawned render processes, as `record --render-workers 2` splits it: each
+    # episode's frames the same as one process renders, in episode order.
+    import multiprocessing
+
+    from idagc_bench.libero.record import _close_renderer, render_episode
+
+    jobs = []
+    for init_state in (0, 1):
+        physics.reset(init_state)
+        states = []
+        for _ in range(3):
+            states.append(physics.sim_state())
+            physics.step(np.array([0.5, 0, 0, 0, 0, 0, -1], dtype=np.float32))
+        jobs.append((TaskRef(SUITE, TASK_ID), SIZE, np.stack(states)))
     physics.close()
+    alone = [render_episode(job) for job in jobs]
+    _close_renderer()
+    with multiprocessing.get_context("spawn").Pool(2) as pool:
+        split = list(pool.imap(render_episode, jobs))
+    out["workers_frames_equal"] = all(
+        np.array_equal(a[k], b[k]) for ep_a, ep_b in zip(alone, split, strict=True)
+        for a, b in zip(ep_a, ep_b, strict=True) for k in a)
+    out["workers_episodes_differ"] = not np.array_equal(alone[0][-1]["observation.images.image"],
+                                                        alone[1][-1]["observation.images.image"])
     vec.close()
     print("RESULT " + json.dumps(out))
 

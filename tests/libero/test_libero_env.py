@@ -23,3 +23,5 @@ def test_lerobot_libero_env_steps_offline(run_in_libero_venv):
     assert out["state_finite"] and not out["success"]
     assert out["physics_reset_diff"] == 0.0  # the physics-only env starts an episode exactly as lerobot-eval
     assert out["replay_state_diff"] < 1e-3 and out["replay_pixel_diff_mean"] < 1.0, out
+    # Two render processes write each episode's frames as one does, in episode order (two different episodes).
+    assert out["workers_episodes_differ"] and out["workers_frames_equal"], out
