@@ -10,13 +10,14 @@ for key, value in (("MUJOCO_GL", "egl"), ("HF_HUB_OFFLINE", "1"), ("OMP_NUM_THRE
     os.environ.setdefault(key, value)
 
 import numpy as np  # noqa: E402
-import torch  # noqa: E402
 
 SIZE = 32
 SUITE, TASK_ID = "libero_90", 46  # pick up the alphabet soup and put it in the basket
 
 
 def main() -> None:
+    # Imported here, not above: the spawned render processes import this module again and need none of it.
+    import torch
     from lerobot.envs.configs import LiberoEnv
     from lerobot.envs.factory import make_env_pre_post_processors
     from lerobot.envs.utils import preprocess_observation
