@@ -55,16 +55,15 @@ def main() -> None:
     out["replay_pixel_diff_mean"] = float(np.mean([d.mean() for d in diffs]))
     state_diff = frame["observation.state"] - policy_obs["observation.state"][0].numpy()
     out["replay_state_diff"] = float(np.abs(state_diff).max())
-    renderer.close()
     physics = PhysicsEnv(TaskRef(SUITE, TASK_ID))
     physics.reset(0)
     out["physics_reset_diff"] = float(np.abs(physics.sim_state() - reset_state).max())
 
     # The replay split across spawned render processes, as `record --render-workers 2` splits it: each
-    # episode's frames the same as one process renders, in episode order.
+    # episode's frames the same as this process's renderer gives, in episode order.
     import multiprocessing
 
-    from idagc_bench.libero.record import _close_renderer, render_episode
+    from idagc_bench.libero.record import render_episode
 
     jobs = []
     for init_state in (0, 1):
@@ -75,8 +74,8 @@ def main() -> None:
             physics.step(np.array([0.5, 0, 0, 0, 0, 0, -1], dtype=np.float32))
         jobs.append((TaskRef(SUITE, TASK_ID), SIZE, np.stack(states)))
     physics.close()
-    alone = [render_episode(job) for job in jobs]
-    _close_renderer()
+    alone = [[renderer.frame(state) for state in states] for _, _, states in jobs]
+    renderer.close()
     with multiprocessing.get_context("spawn").Pool(2) as pool:
         split = list(pool.imap(render_episode, jobs))
     out["workers_frames_equal"] = all(

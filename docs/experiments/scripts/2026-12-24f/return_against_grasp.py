@@ -41,7 +41,6 @@ for seed in range(100000, 100000 + episodes):
     if at_open is None:
         print(f"seed {seed}: no release in the return (phase {rules.phase}, stages {info['stages_reached']})")
         continue
-    state = obs["agent_pos"]
     step, tcp, tip, target, tilt, rot = at_open
     print(f"seed {seed}: opened at step {step}: TCP - grasp {cm(tcp)} cm, set-point - grasp {cm(target)} cm, "
           f"tip - slot {cm(tip)} cm, marker tilt {tilt:.1f} deg, EE rx ry ({rot[0]:+.1f}, {rot[1]:+.1f}) deg; end: tip - slot xy {cm((u.sim.marker_tip() - rules.slot)[:2])} cm, "
